@@ -1,0 +1,1 @@
+//! Kinematic chains (DH and URDF) and the JAKA C5: not yet implemented, see issue 4.

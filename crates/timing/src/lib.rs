@@ -1,0 +1,1 @@
+//! Time parameterisation of joint-space paths: not yet implemented, see issue 5.
