@@ -1,0 +1,413 @@
+//! Time-optimal parameterisation along a fixed geometric path by reachability analysis
+//! (TOPP-RA, Pham & Pham 2018), with exact bang–cruise–bang profiles on straight segments.
+//!
+//! The path speed is handled as x = ṡ² and the path acceleration as u = s̈, so on a grid
+//! s₀ < s₁ < … with constant u per interval, x_{k+1} = x_k + 2Δ_k u and every joint
+//! constraint is linear in (u, x):
+//!
+//! * velocity: q'ᵢ(s)² x ≤ vᵢ²,
+//! * acceleration: |q'ᵢ(s) u + q''ᵢ(s) x| ≤ aᵢ.
+//!
+//! A backward pass computes, at each grid point, the largest x from which the end can still
+//! be reached at rest (the upper end of the *controllable set*; its lower end is always 0,
+//! because standing still is always feasible). A forward pass then takes, at each interval,
+//! the largest acceleration that stays inside the next controllable set.
+
+use crate::bounds::limit_ratios;
+use crate::error::{TimingError, fmt_value};
+use crate::geometry::{GeometricPath, Segment};
+use crate::limits::JointLimits;
+use crate::trajectory::{Piece, Trajectory};
+use crate::trapezoidal::line_limits;
+
+/// Settings for [`time_optimal`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeOptimalOptions {
+    /// Largest angle (rad) a circular blend may sweep in one grid interval. Straight
+    /// segments need no grid: they are solved exactly in one step. Smaller values follow the
+    /// true optimum more closely on blends and cost proportionally more time.
+    pub arc_step_angle: f64,
+}
+
+impl Default for TimeOptimalOptions {
+    fn default() -> Self {
+        Self {
+            arc_step_angle: 0.05,
+        }
+    }
+}
+
+/// One grid interval: `length` of arc from local `s_start` on segment `segment`.
+#[derive(Debug, Clone, Copy)]
+struct Stage {
+    segment: usize,
+    s_start: f64,
+    length: f64,
+}
+
+/// A line u ≥ p + q·x (lower) or u ≤ p + q·x (upper) in the (x, u) plane.
+#[derive(Debug, Clone, Copy)]
+struct Bound {
+    p: f64,
+    q: f64,
+}
+
+/// Reusable buffers, so a solve allocates only its output.
+struct Workspace {
+    tangent: Vec<f64>,
+    curvature: Vec<f64>,
+    position: Vec<f64>,
+    lower: Vec<Bound>,
+    upper: Vec<Bound>,
+    /// Bound on x alone (velocity limits, and joints whose acceleration row has no u term).
+    x_cap: f64,
+}
+
+/// Time-optimal trajectory along `path` under `limits`: as fast as the path allows, starting
+/// and ending at rest and stopping at every stop of the path (its unblended sharp corners).
+///
+/// Straight segments are solved exactly (accelerate at the binding joint's limit, cruise at
+/// the binding velocity limit, brake), so on a polyline this equals the trapezoidal profile.
+/// Circular blends are gridded at [`TimeOptimalOptions::arc_step_angle`] and the constraints
+/// enforced at both ends of every interval. Between grid points a joint could then exceed its
+/// limit by a tiny amount; the solution is checked against rigorous bounds on every interval
+/// (see `docs/timing.md`) and, if any bound exceeds a limit, the whole trajectory is slowed
+/// uniformly until none does. The result therefore respects every velocity and acceleration
+/// limit at every time, up to floating-point rounding.
+///
+/// ```
+/// use fieldtree_timing::{
+///     BlendOptions, JointLimits, JointPath, TimeOptimalOptions, blend_corners, time_optimal, trapezoidal,
+/// };
+/// use nalgebra::DVector;
+///
+/// let path = JointPath::from_rows(&[vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 1.0]])?;
+/// let limits = JointLimits::new(DVector::from_element(2, 1.0), DVector::from_element(2, 2.0))?;
+/// let blended = blend_corners(&path, BlendOptions::with_max_deviation(0.1), |_, _| true)?;
+/// let fast = time_optimal(&blended, &limits, TimeOptimalOptions::default())?;
+/// assert!(fast.duration() < trapezoidal(&path, &limits)?.duration());
+/// # Ok::<(), fieldtree_timing::TimingError>(())
+/// ```
+///
+/// # Errors
+/// [`TimingError::LimitDimension`] when the limits do not fit the path,
+/// [`TimingError::InvalidParameter`] for an `arc_step_angle` outside (0, 1],
+/// [`TimingError::Numerical`] if the solver meets a state it cannot continue from (not
+/// expected for a path built by this crate).
+pub fn time_optimal(
+    path: &GeometricPath,
+    limits: &JointLimits,
+    options: TimeOptimalOptions,
+) -> Result<Trajectory, TimingError> {
+    limits.check_joint_count(path.joint_count())?;
+    let step = options.arc_step_angle;
+    if !(step.is_finite() && step > 0.0 && step <= 1.0) {
+        return Err(TimingError::InvalidParameter {
+            field: "arc_step_angle",
+            value: fmt_value(step),
+            expected: "in (0, 1] rad",
+        });
+    }
+    let n = path.joint_count();
+    let mut workspace = Workspace {
+        tangent: vec![0.0; n],
+        curvature: vec![0.0; n],
+        position: vec![0.0; n],
+        lower: Vec::with_capacity(2 * n + 1),
+        upper: Vec::with_capacity(2 * n + 1),
+        x_cap: f64::INFINITY,
+    };
+    let mut pieces = Vec::new();
+    let mut stages = Vec::new();
+    let mut max_speed_sq = Vec::new();
+    let mut grid_offset = 0;
+    let mut run_start = 0;
+    while run_start < path.segments.len() {
+        let mut run_end = run_start + 1;
+        while run_end < path.segments.len() && !path.stops[run_end] {
+            run_end += 1;
+        }
+        stages.clear();
+        for index in run_start..run_end {
+            push_stages(&mut stages, index, &path.segments[index], step);
+        }
+        solve_run(
+            &path.segments,
+            &stages,
+            limits,
+            &mut workspace,
+            &mut max_speed_sq,
+            &mut pieces,
+            grid_offset,
+        )?;
+        grid_offset += stages.len();
+        run_start = run_end;
+    }
+    let trajectory = Trajectory::from_pieces(
+        path.start.clone(),
+        path.end.clone(),
+        path.segments.clone(),
+        pieces,
+    );
+    let (velocity_ratio, acceleration_ratio) = limit_ratios(&trajectory, limits);
+    let slow_down = velocity_ratio.max(acceleration_ratio.sqrt());
+    if slow_down > 1.0 {
+        Ok(trajectory.slowed_by(slow_down))
+    } else {
+        Ok(trajectory)
+    }
+}
+
+fn push_stages(stages: &mut Vec<Stage>, segment: usize, geometry: &Segment, step: f64) {
+    match geometry {
+        Segment::Line { length, .. } => stages.push(Stage {
+            segment,
+            s_start: 0.0,
+            length: *length,
+        }),
+        Segment::Arc { radius, angle, .. } => {
+            let count = (angle / step).ceil().max(1.0) as usize;
+            let length = radius * angle / count as f64;
+            for k in 0..count {
+                stages.push(Stage {
+                    segment,
+                    s_start: k as f64 * length,
+                    length,
+                });
+            }
+        }
+    }
+}
+
+/// Solves one rest-to-rest run of stages, appending its pieces.
+fn solve_run(
+    segments: &[Segment],
+    stages: &[Stage],
+    limits: &JointLimits,
+    workspace: &mut Workspace,
+    max_speed_sq: &mut Vec<f64>,
+    pieces: &mut Vec<Piece>,
+    grid_offset: usize,
+) -> Result<(), TimingError> {
+    max_speed_sq.clear();
+    max_speed_sq.resize(stages.len() + 1, 0.0);
+    for (k, stage) in stages.iter().enumerate().rev() {
+        let next = max_speed_sq[k + 1];
+        let here = match &segments[stage.segment] {
+            Segment::Line { direction, .. } => {
+                let (speed, acceleration) = line_limits(direction.as_slice(), limits);
+                (speed * speed).min(next + 2.0 * stage.length * acceleration)
+            }
+            arc @ Segment::Arc { .. } => {
+                arc_bounds(arc, stage, limits, next, workspace);
+                controllable_max(workspace)
+            }
+        };
+        if !(here.is_finite() && here >= 0.0) {
+            return Err(TimingError::Numerical {
+                grid_point: grid_offset + k,
+                reason: "controllable speed bound is not a finite non-negative number",
+            });
+        }
+        max_speed_sq[k] = here;
+    }
+
+    let mut x = 0.0;
+    for (k, stage) in stages.iter().enumerate() {
+        let next = max_speed_sq[k + 1];
+        match &segments[stage.segment] {
+            Segment::Line { direction, .. } => {
+                let (speed, acceleration) = line_limits(direction.as_slice(), limits);
+                x = push_line_profile(
+                    pieces,
+                    stage,
+                    x,
+                    next,
+                    speed * speed,
+                    acceleration,
+                    grid_offset + k,
+                )?;
+            }
+            arc @ Segment::Arc { .. } => {
+                arc_bounds(arc, stage, limits, next, workspace);
+                let u = workspace
+                    .upper
+                    .iter()
+                    .map(|b| b.p + b.q * x)
+                    .fold(f64::INFINITY, f64::min);
+                let x_next = (x + 2.0 * stage.length * u).clamp(0.0, next);
+                push_piece(
+                    pieces,
+                    stage.segment,
+                    stage.s_start,
+                    stage.s_start + stage.length,
+                    x,
+                    x_next,
+                    grid_offset + k,
+                )?;
+                x = x_next;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Fills the workspace with the lower and upper bounds on u, as lines in x, for one arc
+/// interval: each joint's acceleration limit at both ends of the interval (the far end
+/// through x_{k+1} = x + 2Δu), the velocity limit at the near end, and staying within
+/// [0, `next`] at the far end.
+fn arc_bounds(
+    segment: &Segment,
+    stage: &Stage,
+    limits: &JointLimits,
+    next: f64,
+    workspace: &mut Workspace,
+) {
+    let Workspace {
+        tangent,
+        curvature,
+        position,
+        lower,
+        upper,
+        x_cap: cap,
+    } = workspace;
+    lower.clear();
+    upper.clear();
+    let delta = stage.length;
+    let mut x_cap = f64::INFINITY;
+    for (end, s) in [stage.s_start, stage.s_start + delta]
+        .into_iter()
+        .enumerate()
+    {
+        segment.evaluate(s, position, tangent, curvature);
+        for j in 0..tangent.len() {
+            let a = limits.acceleration()[j];
+            let (alpha, beta) = if end == 0 {
+                if tangent[j] != 0.0 {
+                    let v = limits.velocity()[j] / tangent[j];
+                    x_cap = x_cap.min(v * v);
+                }
+                (tangent[j], curvature[j])
+            } else {
+                (tangent[j] + 2.0 * delta * curvature[j], curvature[j])
+            };
+            // Below this |α| the row is, to rounding, a bound on x alone.
+            if alpha.abs() < 1e-12 {
+                if beta != 0.0 {
+                    x_cap = x_cap.min(a / beta.abs());
+                }
+                continue;
+            }
+            let q = -beta / alpha;
+            upper.push(Bound {
+                p: a / alpha.abs(),
+                q,
+            });
+            lower.push(Bound {
+                p: -a / alpha.abs(),
+                q,
+            });
+        }
+    }
+    let inv = 1.0 / (2.0 * delta);
+    upper.push(Bound {
+        p: next * inv,
+        q: -inv,
+    });
+    lower.push(Bound { p: 0.0, q: -inv });
+    *cap = x_cap;
+}
+
+/// Largest x for which some u satisfies every lower ≤ u ≤ every upper bound: the minimum,
+/// over all (lower, upper) pairs whose lines cross, of the crossing x.
+fn controllable_max(workspace: &Workspace) -> f64 {
+    let mut best = workspace.x_cap;
+    for l in &workspace.lower {
+        for u in &workspace.upper {
+            let slope = l.q - u.q;
+            if slope > 0.0 {
+                best = best.min((u.p - l.p) / slope);
+            }
+        }
+    }
+    best.max(0.0)
+}
+
+/// The exact optimum on a straight segment from squared speed `x_start` to at most `x_end_cap`:
+/// x(s) = min(x_start + 2as, x_cruise, x_end_cap + 2a(L − s)), in up to three pieces. Returns
+/// the squared speed reached at the end.
+fn push_line_profile(
+    pieces: &mut Vec<Piece>,
+    stage: &Stage,
+    x_start: f64,
+    x_end_cap: f64,
+    x_cruise: f64,
+    acceleration: f64,
+    grid_point: usize,
+) -> Result<f64, TimingError> {
+    let length = stage.length;
+    let profile = |s: f64| {
+        (x_start + 2.0 * acceleration * s)
+            .min(x_cruise)
+            .min(x_end_cap + 2.0 * acceleration * (length - s))
+    };
+    let mut breaks = [
+        0.0,
+        (x_cruise - x_start) / (2.0 * acceleration),
+        length - (x_cruise - x_end_cap) / (2.0 * acceleration),
+        (x_end_cap + 2.0 * acceleration * length - x_start) / (4.0 * acceleration),
+        length,
+    ];
+    for b in &mut breaks {
+        *b = b.clamp(0.0, length);
+    }
+    breaks.sort_by(f64::total_cmp);
+    let mut x_end = x_start;
+    for w in breaks.windows(2) {
+        if w[1] > w[0] {
+            let (x0, x1) = (profile(w[0]), profile(w[1]));
+            push_piece(
+                pieces,
+                stage.segment,
+                stage.s_start + w[0],
+                stage.s_start + w[1],
+                x0,
+                x1,
+                grid_point,
+            )?;
+            x_end = x1;
+        }
+    }
+    Ok(x_end)
+}
+
+fn push_piece(
+    pieces: &mut Vec<Piece>,
+    segment: usize,
+    s_start: f64,
+    s_end: f64,
+    x_start: f64,
+    x_end: f64,
+    grid_point: usize,
+) -> Result<(), TimingError> {
+    let speed_start = x_start.max(0.0).sqrt();
+    let speed_end = x_end.max(0.0).sqrt();
+    let length = s_end - s_start;
+    let duration = 2.0 * length / (speed_start + speed_end);
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(TimingError::Numerical {
+            grid_point,
+            reason: "the path speed is zero across a whole interval",
+        });
+    }
+    pieces.push(Piece {
+        segment,
+        s_start,
+        s_end,
+        speed_start,
+        speed_end,
+        path_acceleration: (x_end - x_start) / (2.0 * length),
+        duration,
+    });
+    Ok(())
+}
