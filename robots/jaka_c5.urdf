@@ -2,8 +2,9 @@
 <!-- JAKA C5, written for fieldtree from Table 4 of the RRT+APF paper read in the
      modified (Craig) DH convention. Every link frame here IS the modified-DH frame i,
      so this file and fieldtree_kinematics::jaka_c5::chain() agree exactly.
+     version="1.2" so that urdf-rs keeps the acceleration limits (older versions drop them).
      Where each number comes from: robots/jaka_c5.md. Units: m, rad, s. -->
-<robot name="jaka_c5">
+<robot name="jaka_c5" version="1.2">
   <link name="base_link">
     <!-- base housing from the mounting face up to 0.09 m (below the J1 module) -->
     <collision>
