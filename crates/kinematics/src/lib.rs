@@ -24,6 +24,7 @@ mod error;
 mod geometry;
 pub mod jaka_c5;
 mod joint;
+pub mod numerical;
 mod urdf;
 
 pub use chain::{Chain, ChainFrames, Link};
