@@ -68,7 +68,7 @@ fn abrupt_transitions_follow_the_papers_threshold() {
     // At 0.5 rad/s a window moves 0.05 rad (2.9°): none.
     let slow = trajectory_metrics(&one_joint(1.0, 0.5, 100.0), 1e-3).unwrap();
     assert_eq!(slow.abrupt_transitions, vec![0]);
-    assert!(0.1 > ABRUPT_ANGLE && 0.05 < ABRUPT_ANGLE);
+    const { assert!(0.1 > ABRUPT_ANGLE && 0.05 < ABRUPT_ANGLE) };
 }
 
 #[test]
@@ -179,14 +179,9 @@ fn json_carries_names_units_and_samples() {
     assert_eq!(samples.len(), times.len());
     let k = samples.len() / 2;
     let state = trajectory.sample(times[k]).unwrap();
+    let sample = &samples[k];
     for j in 0..6 {
-        assert_eq!(
-            samples[k]["position"][j].as_f64().unwrap(),
-            state.position[j]
-        );
-        assert_eq!(
-            samples[k]["velocity"][j].as_f64().unwrap(),
-            state.velocity[j]
-        );
+        assert_eq!(sample["position"][j].as_f64().unwrap(), state.position[j]);
+        assert_eq!(sample["velocity"][j].as_f64().unwrap(), state.velocity[j]);
     }
 }
