@@ -1,0 +1,458 @@
+//! Closed-form inverse kinematics for the C5 family: six revolute joints in
+//! the modified-DH pattern of JAKA's C and Zu arms (and, shifted by one
+//! frame, the UR arms): a vertical joint 1, three parallel joints 2–4 with
+//! any offsets along them, and a wrist whose joint 5 and 6 axes intersect
+//! but whose axes do not meet joint 4's (the "offset" wrist).
+//!
+//! Derivation (frames are modified-DH frames; `θi = qi + offset i`):
+//! 1. The frame-5 origin is `p5 = p − d6 z6`, computable from the target.
+//! 2. Every link between the shoulder and frame 5 is offset along the
+//!    parallel axis `z2 = (sin θ1, −cos θ1, 0)` by `D = d2 + d3 + d4` in
+//!    total, so `p5 · z2 = D`: `θ1 = atan2(p5y, p5x) + asin(D / r)` or
+//!    `+ π − asin(D / r)`, `r = |p5xy|` (two branches).
+//! 3. Expressed in the flange frame, `z2 = (s5 c6, −s5 s6, c5)`: `θ5 = ±acos(z6 · z2)`
+//!    (two branches) and `θ6 = atan2(−v_y / s5, v_x / s5)`, `v = Rᵀ z2`.
+//! 4. With θ1, θ5, θ6 known, `Rx(π/2)⁻¹ T1⁻¹ T T6⁻¹ T5⁻¹` is a planar
+//!    three-link arm `Rz(θ2) Tx(a2) Rz(θ3) Tx(a3) Rz(θ4)` (plus the constant
+//!    `D` along z): the law of cosines gives `θ3 = ±acos(..)` (two branches),
+//!    then θ2 and `θ2 + θ3 + θ4` follow.
+//!
+//! Degenerate cases: with `s5 = 0` (wrist singular: joints 4 and 6
+//! parallel) θ6 is free and is set to the reference value; with the wrist
+//! centre on the joint-1 axis and `D = 0` θ1 is free likewise.
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+use crate::dh::{DhJointKind, DhRow};
+use crate::error::KinematicsError;
+use crate::jaka_c5;
+use crate::joint::JointLimits;
+
+/// Up to eight joint vectors for one pose, without allocation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct C5Solutions {
+    solutions: [[f64; 6]; 8],
+    len: usize,
+}
+
+impl C5Solutions {
+    /// Number of solutions.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    /// Whether there is none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// The solutions as a slice.
+    pub fn as_slice(&self) -> &[[f64; 6]] {
+        &self.solutions[..self.len]
+    }
+    /// Iterates over the solutions.
+    pub fn iter(&self) -> std::slice::Iter<'_, [f64; 6]> {
+        self.as_slice().iter()
+    }
+    fn push_unique(&mut self, q: [f64; 6]) {
+        let duplicate = self
+            .as_slice()
+            .iter()
+            .any(|s| s.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-10));
+        if !duplicate && self.len < 8 {
+            self.solutions[self.len] = q;
+            self.len += 1;
+        }
+    }
+}
+
+/// Why the closed-form solver found nothing.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AnalyticalIkError {
+    /// The wrist centre is inside the cylinder of radius `|D|` around joint 1
+    /// or out of the arm's reach: no branch exists, limits aside.
+    #[error("pose out of reach: {reason}")]
+    Unreachable {
+        /// Which step of the solution failed, with the numbers.
+        reason: String,
+    },
+    /// Branches exist but every one violates a joint limit.
+    #[error("{branches} branches reach the pose but all violate joint limits")]
+    OutsideLimits {
+        /// Number of branches found before the limit check.
+        branches: usize,
+    },
+    /// The target pose contains NaN or infinity.
+    #[error("IK target {field} is not finite: {value}")]
+    NonFiniteTarget {
+        /// `translation` or `rotation`.
+        field: &'static str,
+        /// The first non-finite value.
+        value: f64,
+    },
+    /// A reference configuration of the wrong length or with NaN.
+    #[error(transparent)]
+    Kinematics(#[from] KinematicsError),
+}
+
+/// The closed-form solver for a C5-family arm.
+///
+/// # Example
+/// ```
+/// use fieldtree_kinematics::analytical::C5Solver;
+/// use fieldtree_kinematics::jaka_c5;
+///
+/// let c5 = jaka_c5::chain();
+/// let solver = C5Solver::jaka_c5();
+/// let q = [0.3, 1.1, -0.8, 0.4, 1.0, -0.2];
+/// let target = c5.tip_pose(&q)?;
+/// let all = solver.solve(&target)?;
+/// assert!(all.len() >= 2 && all.len() <= 8);
+/// let nearest = solver.solve_nearest(&target, &q)?;
+/// assert!(nearest.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-9));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct C5Solver {
+    /// `Rx(α0) Tx(a0) Tz(d1)`: base frame to the shoulder, before θ1.
+    base_to_shoulder: Isometry3<f64>,
+    a2: f64,
+    a3: f64,
+    /// `d2 + d3 + d4`, the total offset along the parallel axes.
+    offset_along_parallel: f64,
+    d5: f64,
+    d6: f64,
+    theta_offsets: [f64; 6],
+    limits: [JointLimits; 6],
+}
+
+fn near(value: f64, expected: f64) -> bool {
+    (value - expected).abs() < 1e-12
+}
+
+fn rot_x(angle: f64) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angle)
+}
+
+fn rot_z(angle: f64) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle)
+}
+
+/// `value` moved by whole turns into `(-π, π]`.
+fn wrap(value: f64) -> f64 {
+    let wrapped = value - TAU * ((value + PI) / TAU).floor();
+    if wrapped <= -PI {
+        wrapped + TAU
+    } else {
+        wrapped
+    }
+}
+
+impl C5Solver {
+    /// The solver for [`jaka_c5::chain`] (Table 4).
+    pub fn jaka_c5() -> C5Solver {
+        match C5Solver::from_modified_dh(&jaka_c5::table4_rows()) {
+            Ok(solver) => solver,
+            // Table 4 fits the pattern, which `c5_solver_accepts_table4`
+            // checks; this arm cannot be reached.
+            Err(error) => unreachable!("Table 4 does not fit the C5 pattern: {error}"),
+        }
+    }
+
+    /// A solver for a modified-DH table of the C5 pattern: all six joints
+    /// revolute; `α1 = π/2`, `α2 = α3 = 0`, `α4 = π/2`, `α5 = −π/2` (row
+    /// indices 2–6 of the table); `a1 = a4 = a5 = 0`; `a2`, `a3` non-zero.
+    /// Row 1 (`a0`, `α0`, `d1`) is free, and so are `d2`–`d6` and the θ
+    /// offsets.
+    ///
+    /// # Errors
+    /// [`KinematicsError::InvalidValue`] naming the first row and field that
+    /// breaks the pattern, [`KinematicsError::NonFinite`] for NaN.
+    pub fn from_modified_dh(rows: &[DhRow; 6]) -> Result<C5Solver, KinematicsError> {
+        let pattern_alpha = [
+            None,
+            Some(FRAC_PI_2),
+            Some(0.0),
+            Some(0.0),
+            Some(FRAC_PI_2),
+            Some(-FRAC_PI_2),
+        ];
+        let pattern_a = [None, Some(0.0), None, None, Some(0.0), Some(0.0)];
+        for (i, row) in rows.iter().enumerate() {
+            let owner = format!("DH row {}", i + 1);
+            for (field, value) in [
+                ("a", row.a),
+                ("alpha", row.alpha),
+                ("d", row.d),
+                ("theta_offset", row.theta_offset),
+            ] {
+                if !value.is_finite() {
+                    return Err(KinematicsError::NonFinite {
+                        owner,
+                        field,
+                        value,
+                    });
+                }
+            }
+            if row.kind != DhJointKind::Revolute {
+                return Err(KinematicsError::InvalidValue {
+                    owner,
+                    field: "kind",
+                    value: f64::NAN,
+                    reason: "the C5 pattern has revolute joints only",
+                });
+            }
+            if let Some(alpha) = pattern_alpha[i]
+                && !near(row.alpha, alpha)
+            {
+                return Err(KinematicsError::InvalidValue {
+                    owner,
+                    field: "alpha",
+                    value: row.alpha,
+                    reason: "the C5 pattern needs alpha = (any, π/2, 0, 0, π/2, −π/2)",
+                });
+            }
+            if let Some(a) = pattern_a[i]
+                && !near(row.a, a)
+            {
+                return Err(KinematicsError::InvalidValue {
+                    owner,
+                    field: "a",
+                    value: row.a,
+                    reason: "the C5 pattern needs a = 0 in rows 2, 5 and 6",
+                });
+            }
+        }
+        for i in [2, 3] {
+            if near(rows[i].a, 0.0) {
+                return Err(KinematicsError::InvalidValue {
+                    owner: format!("DH row {}", i + 1),
+                    field: "a",
+                    value: rows[i].a,
+                    reason: "the upper arm and forearm lengths must be non-zero",
+                });
+            }
+        }
+        Ok(C5Solver {
+            base_to_shoulder: Isometry3::from_parts(Translation3::identity(), rot_x(rows[0].alpha))
+                * Isometry3::translation(rows[0].a, 0.0, rows[0].d),
+            a2: rows[2].a,
+            a3: rows[3].a,
+            offset_along_parallel: rows[1].d + rows[2].d + rows[3].d,
+            d5: rows[4].d,
+            d6: rows[5].d,
+            theta_offsets: std::array::from_fn(|i| rows[i].theta_offset),
+            limits: std::array::from_fn(|i| rows[i].limits),
+        })
+    }
+
+    fn check_target(target: &Isometry3<f64>) -> Result<(), AnalyticalIkError> {
+        if let Some(value) = target.translation.vector.iter().find(|v| !v.is_finite()) {
+            return Err(AnalyticalIkError::NonFiniteTarget {
+                field: "translation",
+                value: *value,
+            });
+        }
+        if let Some(value) = target.rotation.coords.iter().find(|v| !v.is_finite()) {
+            return Err(AnalyticalIkError::NonFiniteTarget {
+                field: "rotation",
+                value: *value,
+            });
+        }
+        Ok(())
+    }
+
+    /// Every branch that reaches `target` (the flange pose in the base
+    /// frame), joint limits ignored, each joint wrapped into `(-π, π]`.
+    /// `free` gives θ1 and θ6 where they are undetermined (see the module
+    /// documentation); zeros if `None`.
+    ///
+    /// # Errors
+    /// [`AnalyticalIkError::Unreachable`] or
+    /// [`AnalyticalIkError::NonFiniteTarget`].
+    pub fn solve_ignoring_limits(
+        &self,
+        target: &Isometry3<f64>,
+        free: Option<&[f64; 6]>,
+    ) -> Result<C5Solutions, AnalyticalIkError> {
+        Self::check_target(target)?;
+        let mut out = C5Solutions {
+            solutions: [[0.0; 6]; 8],
+            len: 0,
+        };
+        let local = self.base_to_shoulder.inverse() * target;
+        let rotation = local.rotation.to_rotation_matrix();
+        let z6 = rotation.matrix().column(2).into_owned();
+        let wrist = local.translation.vector - z6 * self.d6;
+        let d = self.offset_along_parallel;
+        let r = wrist.x.hypot(wrist.y);
+        let free_theta = |i: usize| free.map_or(0.0, |q| q[i] + self.theta_offsets[i]);
+        let theta1_candidates: [f64; 2] = if r < 1e-12 && d.abs() < 1e-12 {
+            [free_theta(0); 2]
+        } else {
+            let ratio = d / r;
+            if ratio.abs() > 1.0 + 1e-12 {
+                return Err(AnalyticalIkError::Unreachable {
+                    reason: format!(
+                        "wrist centre {r} m from the joint-1 axis, closer than the offset |d2 + d3 + d4| = {} m",
+                        d.abs()
+                    ),
+                });
+            }
+            let phi = wrist.y.atan2(wrist.x);
+            let shift = ratio.clamp(-1.0, 1.0).asin();
+            [phi + shift, phi + PI - shift]
+        };
+        let mut planar_failure = None;
+        for theta1 in theta1_candidates {
+            let (s1, c1) = theta1.sin_cos();
+            let z2 = Vector3::new(s1, -c1, 0.0);
+            let c5 = z6.dot(&z2).clamp(-1.0, 1.0);
+            let acos5 = c5.acos();
+            let z2_in_flange = rotation.transpose() * z2;
+            for theta5 in [acos5, -acos5] {
+                let s5 = theta5.sin();
+                let theta6 = if s5.abs() < 1e-10 {
+                    free_theta(5)
+                } else {
+                    (-z2_in_flange.y / s5).atan2(z2_in_flange.x / s5)
+                };
+                // Frame 4 from the flange: T46 = T45 T56.
+                let t45 = Isometry3::from_parts(
+                    Translation3::identity(),
+                    rot_x(FRAC_PI_2) * rot_z(theta5),
+                ) * Isometry3::translation(0.0, 0.0, self.d5);
+                let t56 = Isometry3::from_parts(
+                    Translation3::identity(),
+                    rot_x(-FRAC_PI_2) * rot_z(theta6),
+                ) * Isometry3::translation(0.0, 0.0, self.d6);
+                let t04 = local * (t45 * t56).inverse();
+                // Planar part: Rx(π/2)⁻¹ Rz(θ1)⁻¹ T04.
+                let planar = Isometry3::from_parts(
+                    Translation3::identity(),
+                    rot_x(-FRAC_PI_2) * rot_z(-theta1),
+                ) * t04;
+                let (x, y) = (planar.translation.x, planar.translation.y);
+                let c3 = (x * x + y * y - self.a2 * self.a2 - self.a3 * self.a3)
+                    / (2.0 * self.a2 * self.a3);
+                if c3.abs() > 1.0 + 1e-10 {
+                    planar_failure = Some((x.hypot(y), c3));
+                    continue;
+                }
+                let acos3 = c3.clamp(-1.0, 1.0).acos();
+                let planar_rotation = planar.rotation.to_rotation_matrix();
+                let sum234 = planar_rotation[(1, 0)].atan2(planar_rotation[(0, 0)]);
+                for theta3 in [acos3, -acos3] {
+                    let theta2 = y.atan2(x)
+                        - (self.a3 * theta3.sin()).atan2(self.a2 + self.a3 * theta3.cos());
+                    let theta4 = sum234 - theta2 - theta3;
+                    let thetas = [theta1, theta2, theta3, theta4, theta5, theta6];
+                    out.push_unique(std::array::from_fn(|i| {
+                        wrap(thetas[i] - self.theta_offsets[i])
+                    }));
+                }
+            }
+        }
+        if out.is_empty() {
+            let (reach, c3) = planar_failure.unwrap_or((f64::NAN, f64::NAN));
+            return Err(AnalyticalIkError::Unreachable {
+                reason: format!(
+                    "elbow cannot span {reach} m with a2 = {} m and a3 = {} m (cos θ3 = {c3})",
+                    self.a2, self.a3
+                ),
+            });
+        }
+        Ok(out)
+    }
+
+    /// Every branch that reaches `target` within the joint limits (up to
+    /// eight). Each joint is moved by whole turns into its limits, the
+    /// smallest-magnitude representative first.
+    ///
+    /// # Errors
+    /// [`AnalyticalIkError::Unreachable`],
+    /// [`AnalyticalIkError::OutsideLimits`] when branches exist but none
+    /// respects the limits, [`AnalyticalIkError::NonFiniteTarget`].
+    ///
+    /// # Performance
+    /// No allocation; see `docs/performance.md` for the time per call.
+    pub fn solve(&self, target: &Isometry3<f64>) -> Result<C5Solutions, AnalyticalIkError> {
+        let all = self.solve_ignoring_limits(target, None)?;
+        let mut within = C5Solutions {
+            solutions: [[0.0; 6]; 8],
+            len: 0,
+        };
+        for q in all.iter() {
+            if let Some(fitted) = self.fit_into_limits(q, None) {
+                within.push_unique(fitted);
+            }
+        }
+        if within.is_empty() {
+            return Err(AnalyticalIkError::OutsideLimits {
+                branches: all.len(),
+            });
+        }
+        Ok(within)
+    }
+
+    /// The solution within limits closest to `reference` (sum of squared
+    /// joint differences), choosing for every joint the whole-turn
+    /// representative nearest to the reference; free joints at
+    /// singularities take the reference's value.
+    ///
+    /// # Errors
+    /// As [`C5Solver::solve`], and [`AnalyticalIkError::Kinematics`] for a
+    /// non-finite reference.
+    pub fn solve_nearest(
+        &self,
+        target: &Isometry3<f64>,
+        reference: &[f64; 6],
+    ) -> Result<[f64; 6], AnalyticalIkError> {
+        if let Some((i, value)) = reference.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(KinematicsError::NonFinite {
+                owner: format!("joint{}", i + 1),
+                field: "reference value",
+                value: *value,
+            }
+            .into());
+        }
+        let all = self.solve_ignoring_limits(target, Some(reference))?;
+        let mut best: Option<(f64, [f64; 6])> = None;
+        for q in all.iter() {
+            if let Some(fitted) = self.fit_into_limits(q, Some(reference)) {
+                let distance: f64 = fitted
+                    .iter()
+                    .zip(reference)
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum();
+                if best.is_none_or(|(d, _)| distance < d) {
+                    best = Some((distance, fitted));
+                }
+            }
+        }
+        best.map(|(_, q)| q)
+            .ok_or(AnalyticalIkError::OutsideLimits {
+                branches: all.len(),
+            })
+    }
+
+    /// Moves each joint of `q` by whole turns into its limits: the
+    /// representative nearest `reference` if given, else nearest zero.
+    fn fit_into_limits(&self, q: &[f64; 6], reference: Option<&[f64; 6]>) -> Option<[f64; 6]> {
+        let mut out = [0.0; 6];
+        for i in 0..6 {
+            let limits = &self.limits[i];
+            let anchor = reference.map_or(0.0, |r| r[i]);
+            // The representative of q[i] nearest the anchor, then its
+            // neighbours one turn either side, in order of distance.
+            let nearest = q[i] + TAU * ((anchor - q[i]) / TAU).round();
+            let candidates = if nearest <= anchor {
+                [nearest, nearest + TAU, nearest - TAU]
+            } else {
+                [nearest, nearest - TAU, nearest + TAU]
+            };
+            out[i] = *candidates.iter().find(|&&v| limits.contains(v))?;
+        }
+        Some(out)
+    }
+}
