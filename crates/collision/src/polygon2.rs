@@ -1,0 +1,167 @@
+//! Convex polygons: every 2-D obstacle (rectangles, rotated rectangles and the
+//! paper's "irregular prisms" seen from above).
+
+use parry2d_f64::math::{Pose, Vector};
+use parry2d_f64::query::PointQuery;
+use parry2d_f64::shape::ConvexPolygon;
+
+use crate::obstacle::ConvexObstacle;
+use crate::space::Bounds;
+use crate::vector;
+
+/// A closed convex polygon with its edges pre-digested for exact segment tests.
+#[derive(Debug, Clone)]
+pub struct Polygon2 {
+    /// Counter-clockwise vertices.
+    vertices: Vec<[f64; 2]>,
+    /// Outward unit normals `n` and offsets `c`, one per edge: inside is `n·x ≤ c`.
+    half_planes: Vec<([f64; 2], f64)>,
+    aabb: Bounds<2>,
+    centre: [f64; 2],
+    circumradius: f64,
+    area: f64,
+    shape: ConvexPolygon,
+}
+
+impl Polygon2 {
+    /// A polygon from vertices that are already known to be strictly convex,
+    /// in counter-clockwise order. [`crate::WorldSpec2`] checks that before
+    /// calling this; `None` if parry rejects the polygon as degenerate.
+    pub(crate) fn from_ccw_convex(vertices: Vec<[f64; 2]>) -> Option<Self> {
+        let n = vertices.len();
+        let mut half_planes = Vec::with_capacity(n);
+        for i in 0..n {
+            let p = vertices[i];
+            let q = vertices[(i + 1) % n];
+            let e = vector::sub(&q, &p);
+            let len = vector::norm(&e);
+            // CCW order: the outward normal is the edge turned clockwise.
+            let normal = [e[1] / len, -e[0] / len];
+            half_planes.push((normal, vector::dot(&normal, &p)));
+        }
+        let mut lower = [f64::INFINITY; 2];
+        let mut upper = [f64::NEG_INFINITY; 2];
+        for v in &vertices {
+            for k in 0..2 {
+                lower[k] = lower[k].min(v[k]);
+                upper[k] = upper[k].max(v[k]);
+            }
+        }
+        let (area, centre) = area_and_centroid(&vertices);
+        let circumradius = vertices
+            .iter()
+            .map(|v| vector::distance(v, &centre))
+            .fold(0.0, f64::max);
+        let points: Vec<Vector> = vertices.iter().map(|v| Vector::new(v[0], v[1])).collect();
+        let shape = ConvexPolygon::from_convex_polyline_unmodified(points)?;
+        Some(Self {
+            vertices,
+            half_planes,
+            aabb: Bounds::new(lower, upper),
+            centre,
+            circumradius,
+            area,
+            shape,
+        })
+    }
+
+    /// The polygon's vertices, counter-clockwise.
+    pub fn vertices(&self) -> &[[f64; 2]] {
+        &self.vertices
+    }
+}
+
+/// Shoelace area and centroid of a counter-clockwise polygon.
+pub(crate) fn area_and_centroid(vertices: &[[f64; 2]]) -> (f64, [f64; 2]) {
+    let n = vertices.len();
+    let (mut twice_area, mut cx, mut cy) = (0.0, 0.0, 0.0);
+    for i in 0..n {
+        let [x0, y0] = vertices[i];
+        let [x1, y1] = vertices[(i + 1) % n];
+        let cross = x0 * y1 - x1 * y0;
+        twice_area += cross;
+        cx += (x0 + x1) * cross;
+        cy += (y0 + y1) * cross;
+    }
+    let area = 0.5 * twice_area;
+    (area, [cx / (6.0 * area), cy / (6.0 * area)])
+}
+
+impl ConvexObstacle<2> for Polygon2 {
+    fn aabb(&self) -> &Bounds<2> {
+        &self.aabb
+    }
+
+    #[inline]
+    fn contains(&self, p: &[f64; 2]) -> bool {
+        self.half_planes
+            .iter()
+            .all(|(n, c)| n[0] * p[0] + n[1] * p[1] <= *c)
+    }
+
+    /// Cyrus–Beck clipping of the segment against the edge half-planes: the
+    /// segment touches the polygon iff the clipped parameter interval is
+    /// non-empty.
+    #[inline]
+    fn intersects_segment(&self, a: &[f64; 2], b: &[f64; 2]) -> bool {
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let (mut t_enter, mut t_exit) = (0.0_f64, 1.0_f64);
+        for (n, c) in &self.half_planes {
+            let slack = c - (n[0] * a[0] + n[1] * a[1]);
+            let rate = n[0] * d[0] + n[1] * d[1];
+            if rate == 0.0 {
+                if slack < 0.0 {
+                    return false;
+                }
+            } else {
+                let t = slack / rate;
+                if rate > 0.0 {
+                    t_exit = t_exit.min(t);
+                } else {
+                    t_enter = t_enter.max(t);
+                }
+                if t_enter > t_exit {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    fn nearest_boundary_point(&self, p: &[f64; 2]) -> ([f64; 2], bool) {
+        let proj = self
+            .shape
+            .project_point(&Pose::IDENTITY, Vector::new(p[0], p[1]), false);
+        ([proj.point.x, proj.point.y], proj.is_inside)
+    }
+
+    fn segment_distance(&self, a: &[f64; 2], b: &[f64; 2]) -> f64 {
+        if self.intersects_segment(a, b) {
+            return 0.0;
+        }
+        // Two disjoint convex sets in the plane: the closest pair has a vertex
+        // of one of them, so vertex-to-segment distances cover every case.
+        let n = self.vertices.len();
+        let mut best = f64::INFINITY;
+        for i in 0..n {
+            let (p, q) = (&self.vertices[i], &self.vertices[(i + 1) % n]);
+            best = best
+                .min(vector::point_segment_distance(p, a, b))
+                .min(vector::point_segment_distance(a, p, q))
+                .min(vector::point_segment_distance(b, p, q));
+        }
+        best
+    }
+
+    fn centre(&self) -> &[f64; 2] {
+        &self.centre
+    }
+
+    fn circumradius(&self) -> f64 {
+        self.circumradius
+    }
+
+    fn measure(&self) -> f64 {
+        self.area
+    }
+}
