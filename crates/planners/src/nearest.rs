@@ -1,0 +1,113 @@
+//! Nearest-neighbour lookup over a growing tree, backed by a k-d tree.
+
+use kiddo::{MutableKdTree, SquaredEuclidean};
+
+/// The tree's nodes in a k-d tree (kiddo), so `Nearest` in Algorithms 1 and 3
+/// costs O(log n) instead of a scan over every node.
+///
+/// kiddo's mutable tree splits a full bucket on the axis fixed by its depth,
+/// and refuses when every point in the bucket shares that coordinate (nodes
+/// pushed onto a wall of the bounds do). Such points go to a short side list
+/// that every query also scans, so no node is ever lost.
+pub struct NearestIndex<const N: usize> {
+    tree: MutableKdTree<f64, N>,
+    overflow: Vec<([f64; N], usize)>,
+}
+
+impl<const N: usize> Default for NearestIndex<N> {
+    fn default() -> Self {
+        Self {
+            tree: MutableKdTree::default(),
+            overflow: Vec::new(),
+        }
+    }
+}
+
+impl<const N: usize> NearestIndex<N> {
+    /// Adds node `id` at `q`.
+    ///
+    /// # Errors
+    /// When `id` does not fit the index's `u32` item type.
+    #[inline]
+    pub fn insert(&mut self, q: &[f64; N], id: usize) -> Result<(), String> {
+        let item = u32::try_from(id).map_err(|_| format!("node index {id} exceeds u32"))?;
+        if self.tree.add(q, item).is_err() {
+            self.overflow.push((*q, id));
+        }
+        Ok(())
+    }
+
+    /// The id of the node nearest to `q` and its distance; `None` when empty.
+    /// Ties go to the k-d tree's answer, then to the earliest overflow node.
+    #[inline]
+    pub fn nearest(&self, q: &[f64; N]) -> Option<(usize, f64)> {
+        let mut best = (self.tree.size() > 0).then(|| {
+            let hit = self
+                .tree
+                .query(q)
+                .nearest_one::<SquaredEuclidean<f64>>()
+                .execute();
+            // kiddo's SquaredEuclidean reports the squared distance.
+            (hit.item as usize, hit.distance)
+        });
+        for (p, id) in &self.overflow {
+            let d2 = p.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+            if best.is_none_or(|(_, b)| d2 < b) {
+                best = Some((*id, d2));
+            }
+        }
+        best.map(|(id, d2)| (id, d2.sqrt()))
+    }
+
+    /// Number of indexed nodes.
+    pub fn len(&self) -> usize {
+        self.tree.size() + self.overflow.len()
+    }
+
+    /// Whether nothing is indexed.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn matches_a_linear_scan() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut index = NearestIndex::<3>::default();
+        let mut points = Vec::new();
+        for i in 0..3000 {
+            let p: [f64; 3] = std::array::from_fn(|_| rng.random_range(0.0..100.0));
+            index.insert(&p, i).unwrap();
+            points.push(p);
+        }
+        for _ in 0..500 {
+            let q: [f64; 3] = std::array::from_fn(|_| rng.random_range(-10.0..110.0));
+            let (id, d) = index.nearest(&q).unwrap();
+            let best = points
+                .iter()
+                .map(|p| fieldtree_collision::vector::distance(p, &q))
+                .fold(f64::INFINITY, f64::min);
+            assert!((d - best).abs() < 1e-9);
+            assert!((fieldtree_collision::vector::distance(&points[id], &q) - best).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn survives_many_points_on_one_line() {
+        // Repulsion can push nodes onto a wall of the bounds, all sharing one
+        // coordinate; the index must keep splitting on the other axis.
+        let mut index = NearestIndex::<2>::default();
+        for i in 0..2000 {
+            index.insert(&[0.0, i as f64 * 0.5], i).unwrap();
+        }
+        assert_eq!(index.len(), 2000);
+        assert_eq!(index.nearest(&[3.0, 100.2]).unwrap().0, 200);
+        assert_eq!(index.nearest(&[-1.0, 999.4]).unwrap().0, 1999);
+    }
+}

@@ -1,0 +1,98 @@
+//! RRT, the paper's Algorithm 1.
+
+use fieldtree_collision::ValidityChecker;
+use rand::Rng;
+
+use crate::problem::{Budget, ParamError, PlanError, Planner, Problem, Solution};
+use crate::problem::{positive, probability};
+use crate::tree_search::Growth;
+
+/// Parameters of [`Rrt`], in world units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RrtParams {
+    /// `StepSize`: the longest edge added per iteration.
+    pub step: f64,
+    /// Probability of sampling the goal itself (`GOAL_SAMPLE_RATE`).
+    pub goal_sample_rate: f64,
+    /// `Threshold` / `GOAL_REGION`: a node this close to the goal tries to connect to it.
+    pub goal_region: f64,
+}
+
+impl RrtParams {
+    /// Checks every field's range.
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("step", self.step)?;
+        probability("goal_sample_rate", self.goal_sample_rate)?;
+        positive("goal_region", self.goal_region)
+    }
+}
+
+/// Rapidly-exploring random tree (LaValle 1998), as in Algorithm 1: sample,
+/// extend the nearest node one step, keep it if the motion is free, stop once
+/// a node within the goal region connects to the goal.
+///
+/// # Example
+/// ```
+/// use fieldtree_collision::WorldSpec2;
+/// use fieldtree_planners::{Budget, Planner, Problem, Rrt, RrtParams};
+/// use rand::SeedableRng;
+/// let world: WorldSpec2 = toml::from_str(r#"
+///     bounds = { min = [0.0, 0.0], max = [100.0, 100.0] }
+///     [[obstacles]]
+///     shape = "rect"
+///     min = [40.0, 0.0]
+///     max = [60.0, 70.0]
+/// "#).unwrap();
+/// let world = world.build().unwrap();
+/// let rrt = Rrt::new(RrtParams { step: 5.0, goal_sample_rate: 0.1, goal_region: 6.0 }).unwrap();
+/// let problem = Problem::new(&world, [10.0, 10.0], [90.0, 10.0]);
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let solution = rrt.solve(&problem, &mut rng, &Budget::iterations(20_000)).unwrap();
+/// assert_eq!(solution.path.first(), Some(&[10.0, 10.0]));
+/// assert_eq!(solution.path.last(), Some(&[90.0, 10.0]));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rrt {
+    params: RrtParams,
+}
+
+impl Rrt {
+    /// An RRT with validated parameters.
+    ///
+    /// # Errors
+    /// The first parameter out of range.
+    pub fn new(params: RrtParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &RrtParams {
+        &self.params
+    }
+}
+
+impl<const N: usize> Planner<N> for Rrt {
+    fn name(&self) -> &'static str {
+        "rrt"
+    }
+
+    fn solve<W: ValidityChecker<N>, R: Rng + ?Sized>(
+        &self,
+        problem: &Problem<'_, N, W>,
+        rng: &mut R,
+        budget: &Budget,
+    ) -> Result<Solution<N>, PlanError<N>> {
+        Growth {
+            step: self.params.step,
+            goal_sample_rate: self.params.goal_sample_rate,
+            goal_region: self.params.goal_region,
+            bias: None,
+            reselection: None,
+        }
+        .run(problem, rng, budget)
+    }
+}

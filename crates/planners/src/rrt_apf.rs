@@ -1,0 +1,140 @@
+//! RRT+APF, the paper's Algorithm 3 with section 2.4's repulsive re-selection.
+
+use fieldtree_collision::{RepulsiveField, ValidityChecker};
+use fieldtree_sampling::{AttractiveBias, BiasKind};
+use rand::Rng;
+
+use crate::problem::{Budget, ParamError, PlanError, Planner, Problem, Solution};
+use crate::problem::{non_negative, positive, probability};
+use crate::tree_search::{Growth, Reselection};
+
+/// Parameters of [`RrtApf`], in world units except the gains (field units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RrtApfParams {
+    /// `step`: the biasing step and the longest edge added per iteration.
+    pub step: f64,
+    /// Probability of sampling the goal itself (`GOAL_SAMPLE_RATE`).
+    pub goal_sample_rate: f64,
+    /// `GOAL_REGION`: a node this close to the goal tries to connect to it.
+    pub goal_region: f64,
+    /// Which attractive bias (Algorithm 3's normalised step, or eqs 3–9).
+    pub bias: BiasKind,
+    /// `K_ATT` (η_g): the attractive gain, field units.
+    pub k_att: f64,
+    /// The repulsive field (`K_REP`, `INFLUENCE_DIST`, centre or surface) used
+    /// both in the bias (line 9) and in the re-selection (eqs 10–16).
+    pub repulsion: RepulsiveField,
+    /// Section 2.4's `γ'` as a distance: a new node nearer than this to an
+    /// obstacle's source (centre or surface) is pushed out before use.
+    pub too_close: f64,
+    /// Cap on one push (eq 16), since `γ = k/d²` diverges near the source.
+    pub max_push: f64,
+    /// How many times one new node may be pushed before it is given up.
+    pub reselect_attempts: usize,
+}
+
+impl RrtApfParams {
+    /// Checks every field's range.
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        positive("step", self.step)?;
+        probability("goal_sample_rate", self.goal_sample_rate)?;
+        positive("goal_region", self.goal_region)?;
+        non_negative("k_att", self.k_att)?;
+        non_negative("k_rep", self.repulsion.gain)?;
+        positive("influence_dist", self.repulsion.influence)?;
+        positive("unit", self.repulsion.unit)?;
+        non_negative("too_close", self.too_close)?;
+        positive("max_push", self.max_push)
+    }
+}
+
+/// The paper's improved RRT: each sample is biased toward the goal by the
+/// attractive field (and away from obstacles by the repulsive one), and a new
+/// node that collides or comes too close is pushed out by the repulsive field
+/// and checked again, instead of being thrown away.
+///
+/// # Example
+/// ```
+/// use fieldtree_collision::{RepulsionSource, RepulsiveField, WorldSpec2};
+/// use fieldtree_planners::{Budget, Planner, Problem, RrtApf, RrtApfParams};
+/// use fieldtree_sampling::BiasKind;
+/// use rand::SeedableRng;
+/// let world: WorldSpec2 = toml::from_str(r#"
+///     bounds = { min = [0.0, 0.0], max = [1000.0, 1000.0] }
+///     [[obstacles]]
+///     shape = "rect"
+///     min = [300.0, 300.0]
+///     max = [700.0, 700.0]
+/// "#).unwrap();
+/// let world = world.build().unwrap();
+/// let planner = RrtApf::new(RrtApfParams {
+///     step: 50.0, goal_sample_rate: 0.15, goal_region: 60.0,
+///     bias: BiasKind::NormalizedStep, k_att: 2.0,
+///     repulsion: RepulsiveField {
+///         source: RepulsionSource::Surface, gain: 1.5, influence: 120.0, unit: 100.0,
+///     },
+///     too_close: 25.0, max_push: 50.0, reselect_attempts: 2,
+/// }).unwrap();
+/// let problem = Problem::new(&world, [50.0, 50.0], [950.0, 950.0]);
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+/// let solution = planner.solve(&problem, &mut rng, &Budget::iterations(6000)).unwrap();
+/// assert_eq!(solution.path.last(), Some(&[950.0, 950.0]));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RrtApf {
+    params: RrtApfParams,
+}
+
+impl RrtApf {
+    /// An RRT+APF planner with validated parameters.
+    ///
+    /// # Errors
+    /// The first parameter out of range.
+    pub fn new(params: RrtApfParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &RrtApfParams {
+        &self.params
+    }
+}
+
+impl<const N: usize> Planner<N> for RrtApf {
+    fn name(&self) -> &'static str {
+        "rrt_apf"
+    }
+
+    fn solve<W: ValidityChecker<N>, R: Rng + ?Sized>(
+        &self,
+        problem: &Problem<'_, N, W>,
+        rng: &mut R,
+        budget: &Budget,
+    ) -> Result<Solution<N>, PlanError<N>> {
+        let p = &self.params;
+        Growth {
+            step: p.step,
+            goal_sample_rate: p.goal_sample_rate,
+            goal_region: p.goal_region,
+            bias: Some(AttractiveBias {
+                kind: p.bias,
+                goal: problem.goal,
+                gain: p.k_att,
+                step: p.step,
+                unit: p.repulsion.unit,
+                repulsion: Some(p.repulsion),
+            }),
+            reselection: Some(Reselection {
+                field: p.repulsion,
+                too_close: p.too_close,
+                max_push: p.max_push,
+                attempts: p.reselect_attempts,
+            }),
+        }
+        .run(problem, rng, budget)
+    }
+}
