@@ -12,20 +12,25 @@
 //! On straight segments q' is constant and q'' = 0, so both terms vanish and the end values
 //! are exact bounds.
 
+use crate::geometry::Segment;
 use crate::limits::JointLimits;
-use crate::trajectory::Trajectory;
+use crate::trajectory::Piece;
 
 /// Largest (bound on |q̇ᵢ|) / vᵢ and (bound on |q̈ᵢ|) / aᵢ over all joints and pieces. Both at
 /// most 1 means the trajectory is within its limits at every time.
-pub(crate) fn limit_ratios(trajectory: &Trajectory, limits: &JointLimits) -> (f64, f64) {
-    let n = trajectory.joint_count();
+pub(crate) fn limit_ratios(
+    segments: &[Segment],
+    pieces: &[Piece],
+    limits: &JointLimits,
+) -> (f64, f64) {
+    let n = limits.joint_count();
     let mut q = vec![0.0; n];
     let (mut d1_start, mut d2_start) = (vec![0.0; n], vec![0.0; n]);
     let (mut d1_end, mut d2_end) = (vec![0.0; n], vec![0.0; n]);
     let mut velocity_ratio: f64 = 0.0;
     let mut acceleration_ratio: f64 = 0.0;
-    for piece in trajectory.pieces() {
-        let segment = &trajectory.segments()[piece.segment];
+    for piece in pieces {
+        let segment = &segments[piece.segment];
         segment.evaluate(piece.s_start, &mut q, &mut d1_start, &mut d2_start);
         segment.evaluate(piece.s_end, &mut q, &mut d1_end, &mut d2_end);
         let x_start = piece.speed_start * piece.speed_start;

@@ -61,6 +61,11 @@ struct Workspace {
     upper: Vec<Bound>,
     /// Bound on x alone (velocity limits, and joints whose acceleration row has no u term).
     x_cap: f64,
+    /// Upper bounds of every arc stage of the current run, kept from the backward pass
+    /// for the forward pass.
+    stage_upper: Vec<Bound>,
+    /// Range of `stage_upper` belonging to each stage of the current run.
+    stage_upper_range: Vec<(usize, usize)>,
 }
 
 /// Time-optimal trajectory along `path` under `limits`: as fast as the path allows, starting
@@ -116,6 +121,8 @@ pub fn time_optimal(
         lower: Vec::with_capacity(2 * n + 1),
         upper: Vec::with_capacity(2 * n + 1),
         x_cap: f64::INFINITY,
+        stage_upper: Vec::new(),
+        stage_upper_range: Vec::new(),
     };
     let mut pieces = Vec::new();
     let mut stages = Vec::new();
@@ -143,18 +150,27 @@ pub fn time_optimal(
         grid_offset += stages.len();
         run_start = run_end;
     }
-    let trajectory = Trajectory::from_pieces(
+    let (velocity_ratio, acceleration_ratio) = limit_ratios(&path.segments, &pieces, limits);
+    let slow_down = velocity_ratio.max(acceleration_ratio.sqrt());
+    if slow_down > 1.0 {
+        slow_pieces_down(&mut pieces, slow_down);
+    }
+    Ok(Trajectory::from_pieces(
         path.start.clone(),
         path.end.clone(),
         path.segments.clone(),
         pieces,
-    );
-    let (velocity_ratio, acceleration_ratio) = limit_ratios(&trajectory, limits);
-    let slow_down = velocity_ratio.max(acceleration_ratio.sqrt());
-    if slow_down > 1.0 {
-        Ok(trajectory.slowed_by(slow_down))
-    } else {
-        Ok(trajectory)
+    ))
+}
+
+/// Slows pieces down uniformly by `factor` ≥ 1: velocities scale by 1/factor,
+/// accelerations by 1/factor², the path is unchanged.
+fn slow_pieces_down(pieces: &mut [Piece], factor: f64) {
+    for piece in pieces {
+        piece.duration *= factor;
+        piece.speed_start /= factor;
+        piece.speed_end /= factor;
+        piece.path_acceleration /= factor * factor;
     }
 }
 
@@ -191,6 +207,9 @@ fn solve_run(
 ) -> Result<(), TimingError> {
     max_speed_sq.clear();
     max_speed_sq.resize(stages.len() + 1, 0.0);
+    workspace.stage_upper.clear();
+    workspace.stage_upper_range.clear();
+    workspace.stage_upper_range.resize(stages.len(), (0, 0));
     for (k, stage) in stages.iter().enumerate().rev() {
         let next = max_speed_sq[k + 1];
         let here = match &segments[stage.segment] {
@@ -200,6 +219,9 @@ fn solve_run(
             }
             arc @ Segment::Arc { .. } => {
                 arc_bounds(arc, stage, limits, next, workspace);
+                let first = workspace.stage_upper.len();
+                workspace.stage_upper.extend_from_slice(&workspace.upper);
+                workspace.stage_upper_range[k] = (first, workspace.stage_upper.len());
                 controllable_max(workspace)
             }
         };
@@ -228,10 +250,9 @@ fn solve_run(
                     grid_offset + k,
                 )?;
             }
-            arc @ Segment::Arc { .. } => {
-                arc_bounds(arc, stage, limits, next, workspace);
-                let u = workspace
-                    .upper
+            Segment::Arc { .. } => {
+                let (first, last) = workspace.stage_upper_range[k];
+                let u = workspace.stage_upper[first..last]
                     .iter()
                     .map(|b| b.p + b.q * x)
                     .fold(f64::INFINITY, f64::min);
@@ -270,6 +291,7 @@ fn arc_bounds(
         lower,
         upper,
         x_cap: cap,
+        ..
     } = workspace;
     lower.clear();
     upper.clear();
@@ -318,9 +340,55 @@ fn arc_bounds(
     *cap = x_cap;
 }
 
-/// Largest x for which some u satisfies every lower ≤ u ≤ every upper bound: the minimum,
-/// over all (lower, upper) pairs whose lines cross, of the crossing x.
+/// Largest x in [0, x_cap] for which some u satisfies every lower ≤ u ≤ every upper bound.
+///
+/// The gap φ(x) = min upper(x) − max lower(x) is concave and piecewise linear with
+/// φ(0) ≥ 0 (standing still is feasible), so Newton's method from x_cap on the two active
+/// lines moves monotonically left onto the root, one linear piece at a time: a handful of
+/// O(bounds) steps instead of intersecting every (lower, upper) pair.
 fn controllable_max(workspace: &Workspace) -> f64 {
+    let mut x = workspace.x_cap;
+    if !x.is_finite() {
+        return controllable_max_by_pairs(workspace);
+    }
+    // Each step enters a new linear piece of φ; there are at most |lower|·|upper| of them.
+    for _ in 0..workspace.lower.len() * workspace.upper.len() + 1 {
+        let (upper_value, upper) = active(&workspace.upper, x, f64::lt);
+        let (lower_value, lower) = active(&workspace.lower, x, f64::gt);
+        if upper_value >= lower_value {
+            return x;
+        }
+        let slope = lower.q - upper.q;
+        if slope <= 0.0 {
+            // φ(x) < 0 while not decreasing contradicts φ(0) ≥ 0 and concavity: rounding.
+            return controllable_max_by_pairs(workspace);
+        }
+        let root = ((upper.p - lower.p) / slope).max(0.0);
+        if root >= x {
+            return x;
+        }
+        x = root;
+    }
+    controllable_max_by_pairs(workspace)
+}
+
+/// The bound extreme at `x` (by `better`) and its value.
+fn active(bounds: &[Bound], x: f64, better: fn(&f64, &f64) -> bool) -> (f64, Bound) {
+    let mut best = bounds[0];
+    let mut best_value = best.p + best.q * x;
+    for b in &bounds[1..] {
+        let value = b.p + b.q * x;
+        if better(&value, &best_value) {
+            best = *b;
+            best_value = value;
+        }
+    }
+    (best_value, best)
+}
+
+/// The same maximum by brute force: the minimum, over all (lower, upper) pairs whose lines
+/// cross, of the crossing x. Exact but quadratic; the fallback and the test oracle.
+fn controllable_max_by_pairs(workspace: &Workspace) -> f64 {
     let mut best = workspace.x_cap;
     for l in &workspace.lower {
         for u in &workspace.upper {
@@ -410,4 +478,62 @@ fn push_piece(
         duration,
     });
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Newton on the concave gap must land on the brute-force answer for bounds shaped like
+    /// the solver's: pairs (±c/|α|, −β/α) per row, plus the two target rows.
+    #[test]
+    fn newton_controllable_max_matches_all_pairs() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        for _ in 0..2000 {
+            let mut workspace = Workspace {
+                tangent: vec![],
+                curvature: vec![],
+                position: vec![],
+                lower: vec![],
+                upper: vec![],
+                x_cap: rng.random_range(0.1..50.0),
+                stage_upper: vec![],
+                stage_upper_range: vec![],
+            };
+            for _ in 0..rng.random_range(1..13) {
+                let alpha: f64 = rng.random_range(-1.0..1.0);
+                let beta: f64 = rng.random_range(-3.0..3.0);
+                let c: f64 = rng.random_range(0.1..10.0);
+                if alpha.abs() < 1e-3 {
+                    continue;
+                }
+                workspace.upper.push(Bound {
+                    p: c / alpha.abs(),
+                    q: -beta / alpha,
+                });
+                workspace.lower.push(Bound {
+                    p: -c / alpha.abs(),
+                    q: -beta / alpha,
+                });
+            }
+            let delta: f64 = rng.random_range(0.001..0.5);
+            let next: f64 = rng.random_range(0.0..20.0);
+            workspace.upper.push(Bound {
+                p: next / (2.0 * delta),
+                q: -1.0 / (2.0 * delta),
+            });
+            workspace.lower.push(Bound {
+                p: 0.0,
+                q: -1.0 / (2.0 * delta),
+            });
+            let newton = controllable_max(&workspace);
+            let pairs = controllable_max_by_pairs(&workspace);
+            assert!(
+                (newton - pairs).abs() <= 1e-9 * pairs.max(1.0),
+                "newton {newton} pairs {pairs}"
+            );
+        }
+    }
 }

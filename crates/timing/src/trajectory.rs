@@ -85,6 +85,60 @@ pub struct Trajectory {
     /// Start time of each piece, for binary search.
     piece_times: Vec<f64>,
     duration: f64,
+    /// The segments' vectors, 3 × joint count each, contiguous: what sampling reads.
+    flat: Vec<f64>,
+    /// Per piece, what sampling needs besides the piece itself.
+    kernels: Vec<PieceKernel>,
+    /// `bucket_first_piece[b]` is the piece active at the start of time bucket b; buckets
+    /// are `duration / bucket_count` wide. Replaces a binary search (a chain of dependent
+    /// loads) by one load and a short forward scan.
+    bucket_first_piece: Vec<u32>,
+    /// Buckets per second.
+    bucket_rate: f64,
+}
+
+/// Per-piece sampling data, precomputed so a sample costs no trigonometric call.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PieceKernel {
+    /// Offset of the segment's vectors in `flat`.
+    offset: usize,
+    /// Line length, or arc radius.
+    scale: f64,
+    /// Arc: swept angle; line: NaN, meaning "a line".
+    angle: f64,
+    /// Arc: cos and sin of the angle where the piece starts.
+    cos_start: f64,
+    sin_start: f64,
+}
+
+/// sin δ and cos δ by their Taylor series, to within rounding for |δ| ≤ 1 (the first omitted
+/// terms are below 1/19! ≈ 8e-18).
+#[inline]
+fn sin_cos_small(delta: f64) -> (f64, f64) {
+    // 1/k! for k = 2..=18.
+    const INV: [f64; 17] = {
+        let mut table = [0.0; 17];
+        let mut factorial = 1.0;
+        let mut k = 2;
+        while k <= 18 {
+            factorial *= k as f64;
+            table[k - 2] = 1.0 / factorial;
+            k += 1;
+        }
+        table
+    };
+    let d2 = delta * delta;
+    // Horner in δ²: sin δ / δ = 1 − δ²/3! + δ⁴/5! − …, cos δ = 1 − δ²/2! + δ⁴/4! − ….
+    let mut sin = INV[15]; // 1/17!
+    let mut cos = INV[16]; // 1/18!
+    let mut k = 15;
+    while k >= 3 {
+        sin = INV[k - 2] - d2 * sin; // 1/(k)! with k = 15, 13, …, 3
+        cos = INV[k - 1] - d2 * cos; // 1/(k+1)!
+        k -= 2;
+    }
+    let cos = INV[0] - d2 * cos; // 1/2!
+    (delta * (1.0 - d2 * sin), 1.0 - d2 * cos)
 }
 
 impl Trajectory {
@@ -100,6 +154,67 @@ impl Trajectory {
             piece_times.push(t);
             t += piece.duration;
         }
+        let n = start.len();
+        let mut flat = Vec::with_capacity(3 * n * segments.len());
+        for segment in &segments {
+            let vectors = match segment {
+                Segment::Line {
+                    start,
+                    end,
+                    direction,
+                    ..
+                } => [start, end, direction],
+                Segment::Arc {
+                    center,
+                    x_axis,
+                    y_axis,
+                    ..
+                } => [center, x_axis, y_axis],
+            };
+            for v in vectors {
+                flat.extend_from_slice(v.as_slice());
+            }
+        }
+        let kernels = pieces
+            .iter()
+            .map(|piece| {
+                let offset = 3 * n * piece.segment;
+                match &segments[piece.segment] {
+                    Segment::Line { length, .. } => PieceKernel {
+                        offset,
+                        scale: *length,
+                        angle: f64::NAN,
+                        cos_start: 1.0,
+                        sin_start: 0.0,
+                    },
+                    Segment::Arc { radius, angle, .. } => {
+                        let (sin_start, cos_start) = (piece.s_start / radius).sin_cos();
+                        PieceKernel {
+                            offset,
+                            scale: *radius,
+                            angle: *angle,
+                            cos_start,
+                            sin_start,
+                        }
+                    }
+                }
+            })
+            .collect();
+        let bucket_count = (2 * pieces.len()).max(1);
+        let bucket_rate = if t > 0.0 {
+            bucket_count as f64 / t
+        } else {
+            0.0
+        };
+        let mut bucket_first_piece = Vec::with_capacity(bucket_count);
+        let mut index = 0;
+        for b in 0..bucket_count {
+            let bucket_start = b as f64 / bucket_rate;
+            while index + 1 < piece_times.len() && piece_times[index + 1] <= bucket_start {
+                index += 1;
+            }
+            bucket_first_piece.push(index as u32);
+        }
         Self {
             start,
             end,
@@ -107,27 +222,11 @@ impl Trajectory {
             pieces,
             piece_times,
             duration: t,
+            flat,
+            kernels,
+            bucket_first_piece,
+            bucket_rate,
         }
-    }
-
-    /// Slows the whole trajectory down uniformly by `factor` ≥ 1: velocities scale by
-    /// 1/factor, accelerations by 1/factor², the path is unchanged.
-    pub(crate) fn slowed_by(mut self, factor: f64) -> Self {
-        for piece in &mut self.pieces {
-            piece.duration *= factor;
-            piece.speed_start /= factor;
-            piece.speed_end /= factor;
-            piece.path_acceleration /= factor * factor;
-        }
-        Self::from_pieces(self.start, self.end, self.segments, self.pieces)
-    }
-
-    pub(crate) fn pieces(&self) -> &[Piece] {
-        &self.pieces
-    }
-
-    pub(crate) fn segments(&self) -> &[Segment] {
-        &self.segments
     }
 
     /// States at both ends of every piece, each evaluated with that piece's own path
@@ -219,7 +318,15 @@ impl Trajectory {
             hold(state, &self.end);
             return Ok(());
         }
-        let index = self.piece_times.partition_point(|start| *start <= t) - 1;
+        let bucket = ((t * self.bucket_rate) as usize).min(self.bucket_first_piece.len() - 1);
+        let mut index = self.bucket_first_piece[bucket] as usize;
+        // The bucket start and t may round differently: step back if the bucket overshot.
+        while index > 0 && self.piece_times[index] > t {
+            index -= 1;
+        }
+        while index + 1 < self.piece_times.len() && self.piece_times[index + 1] <= t {
+            index += 1;
+        }
         let piece = &self.pieces[index];
         let tau = t - self.piece_times[index];
         let s =
@@ -229,15 +336,43 @@ impl Trajectory {
                     piece.s_end.max(piece.s_start),
                 );
         let speed = (piece.speed_start + piece.path_acceleration * tau).max(0.0);
+        let kernel = &self.kernels[index];
+        let vectors = &self.flat[kernel.offset..kernel.offset + 3 * n];
+        let (first, rest) = vectors.split_at(n);
+        let (second, third) = rest.split_at(n);
         let q = state.position.as_mut_slice();
         let dq = state.velocity.as_mut_slice();
         let ddq = state.acceleration.as_mut_slice();
-        self.segments[piece.segment].evaluate(s, q, dq, ddq);
-        let speed_sq = speed * speed;
-        for j in 0..n {
-            let tangent = dq[j];
-            ddq[j] = tangent * piece.path_acceleration + ddq[j] * speed_sq;
-            dq[j] = tangent * speed;
+        let u = piece.path_acceleration;
+        if kernel.angle.is_nan() {
+            // Line: first = start, second = end, third = direction. (1 − f)a + fb is exact at
+            // both ends.
+            let f = (s / kernel.scale).clamp(0.0, 1.0);
+            let g = 1.0 - f;
+            for j in 0..n {
+                q[j] = g * first[j] + f * second[j];
+                dq[j] = third[j] * speed;
+                ddq[j] = third[j] * u;
+            }
+        } else {
+            // Arc: first = centre, second = x axis, third = y axis; θ = θ_start + δ.
+            let r = kernel.scale;
+            let delta = (s / r).clamp(0.0, kernel.angle) - piece.s_start / r;
+            let (sin_delta, cos_delta) = if delta.abs() <= 1.0 {
+                sin_cos_small(delta)
+            } else {
+                delta.sin_cos()
+            };
+            let cos = kernel.cos_start * cos_delta - kernel.sin_start * sin_delta;
+            let sin = kernel.sin_start * cos_delta + kernel.cos_start * sin_delta;
+            let centripetal = speed * speed / r;
+            for j in 0..n {
+                let radial = cos * second[j] + sin * third[j];
+                let tangent = cos * third[j] - sin * second[j];
+                q[j] = first[j] + r * radial;
+                dq[j] = tangent * speed;
+                ddq[j] = tangent * u - radial * centripetal;
+            }
         }
         Ok(())
     }
@@ -334,4 +469,63 @@ fn hold(state: &mut JointState, at: &DVector<f64>) {
     state.position.copy_from(at);
     state.velocity.fill(0.0);
     state.acceleration.fill(0.0);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BlendOptions, JointLimits, JointPath, TimeOptimalOptions, blend_corners};
+
+    #[test]
+    fn small_angle_sin_cos_matches_std() {
+        for k in -1000..=1000 {
+            let delta = k as f64 / 1000.0;
+            let (sin, cos) = sin_cos_small(delta);
+            let (sin_ref, cos_ref) = delta.sin_cos();
+            assert!((sin - sin_ref).abs() <= 2e-16, "{delta}");
+            assert!((cos - cos_ref).abs() <= 2e-16, "{delta}");
+        }
+    }
+
+    /// The fast sampler (time buckets, flat vectors, rotated small-angle trig) against the
+    /// direct one (binary search, `Segment::evaluate`, `sin_cos`).
+    #[test]
+    fn fast_sampling_matches_direct_evaluation() {
+        let path = JointPath::from_rows(&[
+            vec![0.0, 1.2, -1.0],
+            vec![0.6, 1.0, -1.4],
+            vec![1.1, 1.4, -0.8],
+            vec![0.9, 0.7, -1.6],
+        ])
+        .unwrap();
+        let limits =
+            JointLimits::new(DVector::from_element(3, 1.0), DVector::from_element(3, 3.0)).unwrap();
+        let blended =
+            blend_corners(&path, BlendOptions::with_max_deviation(0.2), |_, _| true).unwrap();
+        let trajectory =
+            crate::time_optimal(&blended, &limits, TimeOptimalOptions::default()).unwrap();
+        let mut state = JointState::zeros(3);
+        let (mut q, mut dq, mut ddq) = (vec![0.0; 3], vec![0.0; 3], vec![0.0; 3]);
+        // Every piece start plus a fine sweep.
+        let mut times = trajectory.piece_times.clone();
+        times.extend((0..5000).map(|k| trajectory.duration() * k as f64 / 5000.0));
+        for t in times {
+            trajectory.sample_into(t, &mut state).unwrap();
+            let index = trajectory.piece_times.partition_point(|s| *s <= t) - 1;
+            let piece = &trajectory.pieces[index];
+            let tau = t - trajectory.piece_times[index];
+            let s = (piece.s_start
+                + piece.speed_start * tau
+                + 0.5 * piece.path_acceleration * tau * tau)
+                .clamp(piece.s_start, piece.s_end);
+            let speed = (piece.speed_start + piece.path_acceleration * tau).max(0.0);
+            trajectory.segments[piece.segment].evaluate(s, &mut q, &mut dq, &mut ddq);
+            for j in 0..3 {
+                assert!((state.position[j] - q[j]).abs() < 1e-12);
+                assert!((state.velocity[j] - dq[j] * speed).abs() < 1e-12);
+                let a = dq[j] * piece.path_acceleration + ddq[j] * speed * speed;
+                assert!((state.acceleration[j] - a).abs() < 1e-10);
+            }
+        }
+    }
 }
