@@ -134,10 +134,6 @@ fn rot_x(angle: f64) -> UnitQuaternion<f64> {
     UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angle)
 }
 
-fn rot_z(angle: f64) -> UnitQuaternion<f64> {
-    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle)
-}
-
 /// `value` moved by whole turns into `(-π, π]`.
 fn wrap(value: f64) -> f64 {
     let wrapped = value - TAU * ((value + PI) / TAU).floor();
@@ -282,7 +278,12 @@ impl C5Solver {
         };
         let local = self.base_to_shoulder.inverse() * target;
         let rotation = local.rotation.to_rotation_matrix();
-        let z6 = rotation.matrix().column(2).into_owned();
+        let r6 = rotation.matrix();
+        let (x6, y6, z6) = (
+            r6.column(0).into_owned(),
+            r6.column(1).into_owned(),
+            r6.column(2).into_owned(),
+        );
         let wrist = local.translation.vector - z6 * self.d6;
         let d = self.offset_along_parallel;
         let r = wrist.x.hypot(wrist.y);
@@ -303,48 +304,53 @@ impl C5Solver {
             let shift = ratio.clamp(-1.0, 1.0).asin();
             [phi + shift, phi + PI - shift]
         };
+        let (a2, a3) = (self.a2, self.a3);
         let mut planar_failure = None;
         for theta1 in theta1_candidates {
             let (s1, c1) = theta1.sin_cos();
             let z2 = Vector3::new(s1, -c1, 0.0);
-            let c5 = z6.dot(&z2).clamp(-1.0, 1.0);
-            let acos5 = c5.acos();
-            let z2_in_flange = rotation.transpose() * z2;
-            for theta5 in [acos5, -acos5] {
-                let s5 = theta5.sin();
-                let theta6 = if s5.abs() < 1e-10 {
-                    free_theta(5)
+            // z2 in flange coordinates is (s5 c6, −s5 s6, c5). Taking θ5
+            // from atan2 rather than acos keeps it accurate near 0 and π,
+            // where acos turns rounding noise of 1e-16 into 1e-8 rad.
+            let (vx, vy, c5) = (x6.dot(&z2), y6.dot(&z2), z6.dot(&z2));
+            let s5_magnitude = vx.hypot(vy);
+            let theta5_magnitude = s5_magnitude.atan2(c5);
+            for sign5 in [1.0, -1.0] {
+                let (theta5, s5) = (sign5 * theta5_magnitude, sign5 * s5_magnitude);
+                // Below this, (vx, vy) is rounding noise: the wrist is
+                // singular and only θ4 + θ6 is determined.
+                let (theta6, s6, c6) = if s5_magnitude < 1e-12 {
+                    let t = free_theta(5);
+                    let (s, c) = t.sin_cos();
+                    (t, s, c)
                 } else {
-                    (-z2_in_flange.y / s5).atan2(z2_in_flange.x / s5)
+                    // |(vx, vy)| = |s5|, so (s, c) is already a unit pair.
+                    let (s, c) = (-vy / s5, vx / s5);
+                    (s.atan2(c), s, c)
                 };
-                // Frame 4 from the flange: T46 = T45 T56.
-                let t45 = Isometry3::from_parts(
-                    Translation3::identity(),
-                    rot_x(FRAC_PI_2) * rot_z(theta5),
-                ) * Isometry3::translation(0.0, 0.0, self.d5);
-                let t56 = Isometry3::from_parts(
-                    Translation3::identity(),
-                    rot_x(-FRAC_PI_2) * rot_z(theta6),
-                ) * Isometry3::translation(0.0, 0.0, self.d6);
-                let t04 = local * (t45 * t56).inverse();
-                // Planar part: Rx(π/2)⁻¹ Rz(θ1)⁻¹ T04.
-                let planar = Isometry3::from_parts(
-                    Translation3::identity(),
-                    rot_x(-FRAC_PI_2) * rot_z(-theta1),
-                ) * t04;
-                let (x, y) = (planar.translation.x, planar.translation.y);
-                let c3 = (x * x + y * y - self.a2 * self.a2 - self.a3 * self.a3)
-                    / (2.0 * self.a2 * self.a3);
+                // Frame-4 axes in the base, from rows of R46 =
+                // Rx(π/2) Rz(θ5) Rx(−π/2) Rz(θ6): x4 = R6 (c5 c6, −c5 s6, −s5),
+                // y4 = R6 (s6, c6, 0).
+                let x4 = x6 * (c5 * c6) - y6 * (c5 * s6) - z6 * s5;
+                let y4 = x6 * s6 + y6 * c6;
+                let p4 = wrist + y4 * self.d5;
+                // The planar frame is Rx(−π/2) Rz(−θ1) of the shoulder frame.
+                let (x, y) = (c1 * p4.x + s1 * p4.y, p4.z);
+                let sum234 = x4.z.atan2(c1 * x4.x + s1 * x4.y);
+                let c3 = (x * x + y * y - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
                 if c3.abs() > 1.0 + 1e-10 {
                     planar_failure = Some((x.hypot(y), c3));
                     continue;
                 }
-                let acos3 = c3.clamp(-1.0, 1.0).acos();
-                let planar_rotation = planar.rotation.to_rotation_matrix();
-                let sum234 = planar_rotation[(1, 0)].atan2(planar_rotation[(0, 0)]);
-                for theta3 in [acos3, -acos3] {
-                    let theta2 = y.atan2(x)
-                        - (self.a3 * theta3.sin()).atan2(self.a2 + self.a3 * theta3.cos());
+                let c3 = c3.clamp(-1.0, 1.0);
+                let s3_magnitude = (1.0 - c3 * c3).sqrt();
+                let theta3_magnitude = c3.acos();
+                let towards_wrist = y.atan2(x);
+                // atan2(−u, v) = −atan2(u, v): one call serves both elbows.
+                let elbow_angle = (a3 * s3_magnitude).atan2(a2 + a3 * c3);
+                for sign3 in [1.0, -1.0] {
+                    let theta3 = sign3 * theta3_magnitude;
+                    let theta2 = towards_wrist - sign3 * elbow_angle;
                     let theta4 = sum234 - theta2 - theta3;
                     let thetas = [theta1, theta2, theta3, theta4, theta5, theta6];
                     out.push_unique(std::array::from_fn(|i| {

@@ -1,6 +1,6 @@
 //! The serial chain: joints, links, forward kinematics and the Jacobian.
 
-use nalgebra::{Isometry3, Matrix6xX, Vector3};
+use nalgebra::{Isometry3, Matrix6xX, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, RngExt};
 
 use crate::error::KinematicsError;
@@ -51,6 +51,76 @@ pub struct Chain {
     // Most DH and URDF link offsets are the identity; skipping those products
     // is a measurable share of FK time.
     link_offset_is_identity: Vec<bool>,
+    // The joints in the form the FK loop wants, precomputed once.
+    steps: Vec<FkStep>,
+}
+
+/// One joint as the FK loop uses it: the origin split into quaternion and
+/// translation, and the motion specialised when the axis is +z (every DH
+/// joint and most URDF ones), where composing with the motion quaternion
+/// takes 8 products instead of 16.
+#[derive(Debug, Clone, PartialEq)]
+struct FkStep {
+    origin_rotation: Quaternion<f64>,
+    origin_translation: Vector3<f64>,
+    motion: FkMotion,
+    offset: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum FkMotion {
+    RotateZ,
+    Rotate(Vector3<f64>),
+    /// Translation along the axis, the axis already expressed in the
+    /// previous joint frame.
+    Translate(Vector3<f64>),
+}
+
+impl FkStep {
+    fn new(joint: &Joint) -> FkStep {
+        let axis = joint.axis.into_inner();
+        let motion = match joint.kind {
+            JointKind::Prismatic => FkMotion::Translate(joint.origin.rotation * axis),
+            _ if axis == Vector3::z() => FkMotion::RotateZ,
+            _ => FkMotion::Rotate(axis),
+        };
+        FkStep {
+            origin_rotation: *joint.origin.rotation.quaternion(),
+            origin_translation: joint.origin.translation.vector,
+            motion,
+            offset: joint.offset,
+        }
+    }
+}
+
+/// Hamilton product, written out so it inlines into the FK loop.
+#[inline(always)]
+fn quaternion_product(a: &Quaternion<f64>, b: &Quaternion<f64>) -> Quaternion<f64> {
+    Quaternion::new(
+        a.w * b.w - a.i * b.i - a.j * b.j - a.k * b.k,
+        a.w * b.i + a.i * b.w + a.j * b.k - a.k * b.j,
+        a.w * b.j - a.i * b.k + a.j * b.w + a.k * b.i,
+        a.w * b.k + a.i * b.j - a.j * b.i + a.k * b.w,
+    )
+}
+
+/// `a * (cos, 0, 0, sin)`: the product with a rotation about z.
+#[inline(always)]
+fn quaternion_times_z(a: &Quaternion<f64>, cos: f64, sin: f64) -> Quaternion<f64> {
+    Quaternion::new(
+        a.w * cos - a.k * sin,
+        a.i * cos + a.j * sin,
+        a.j * cos - a.i * sin,
+        a.w * sin + a.k * cos,
+    )
+}
+
+/// Rotates `v` by the unit quaternion `q` (v + 2w(u×v) + 2u×(u×v)).
+#[inline(always)]
+fn rotate(q: &Quaternion<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    let u = Vector3::new(q.i, q.j, q.k);
+    let t = u.cross(v) * 2.0;
+    v + t * q.w + u.cross(&t)
 }
 
 /// The world (chain base) pose of every joint frame and every link frame for
@@ -177,8 +247,10 @@ impl Chain {
             .iter()
             .map(|l| l.offset == Isometry3::identity())
             .collect();
+        let steps = joints.iter().map(FkStep::new).collect();
         Ok(Chain {
             name: name.into(),
+            steps,
             joints,
             links,
             tip_link,
@@ -307,10 +379,32 @@ impl Chain {
     /// Joint frames only; `q` and `out` must have the chain's length.
     #[inline]
     pub(crate) fn joint_frames_unchecked(&self, q: &[f64], out: &mut [Isometry3<f64>]) {
-        let mut previous = Isometry3::identity();
-        for ((joint, &value), pose) in self.joints.iter().zip(q).zip(out.iter_mut()) {
-            previous = previous * joint.origin * joint.motion(value);
-            *pose = previous;
+        let mut rotation = Quaternion::new(1.0, 0.0, 0.0, 0.0);
+        let mut translation = Vector3::zeros();
+        for ((step, &value), pose) in self.steps.iter().zip(q).zip(out.iter_mut()) {
+            let v = value + step.offset;
+            // Translation first: it uses the rotation before this joint.
+            translation += rotate(&rotation, &step.origin_translation);
+            let local = match &step.motion {
+                FkMotion::RotateZ => {
+                    let (sin, cos) = (0.5 * v).sin_cos();
+                    quaternion_times_z(&step.origin_rotation, cos, sin)
+                }
+                FkMotion::Rotate(axis) => {
+                    let (sin, cos) = (0.5 * v).sin_cos();
+                    let motion = Quaternion::new(cos, axis.x * sin, axis.y * sin, axis.z * sin);
+                    quaternion_product(&step.origin_rotation, &motion)
+                }
+                FkMotion::Translate(axis) => {
+                    translation += rotate(&rotation, &(axis * v));
+                    step.origin_rotation
+                }
+            };
+            rotation = quaternion_product(&rotation, &local);
+            *pose = Isometry3::from_parts(
+                Translation3::from(translation),
+                UnitQuaternion::new_unchecked(rotation),
+            );
         }
     }
 
@@ -331,16 +425,16 @@ impl Chain {
     /// As [`Chain::forward_kinematics`].
     pub fn tip_pose(&self, q: &[f64]) -> Result<Isometry3<f64>, KinematicsError> {
         self.check_configuration(q)?;
-        let mut previous = Isometry3::identity();
-        let tip = &self.links[self.tip_link];
-        let last = tip.parent_joint.map_or(0, |j| j + 1);
-        for (joint, &value) in self.joints[..last].iter().zip(q) {
-            previous = previous * joint.origin * joint.motion(value);
+        let mut joint_frames = [Isometry3::identity(); 8];
+        if self.joints.len() <= joint_frames.len() {
+            // Small chains (every arm we plan for) stay on the stack.
+            let frames = &mut joint_frames[..self.joints.len()];
+            self.joint_frames_unchecked(q, frames);
+            return Ok(self.tip_from_joint_frames(frames));
         }
-        Ok(match tip.parent_joint {
-            None => tip.offset,
-            Some(_) => previous * tip.offset,
-        })
+        let mut frames = vec![Isometry3::identity(); self.joints.len()];
+        self.joint_frames_unchecked(q, &mut frames);
+        Ok(self.tip_from_joint_frames(&frames))
     }
 
     /// The geometric Jacobian of the tip link origin, in the base frame.

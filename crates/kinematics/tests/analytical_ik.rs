@@ -145,9 +145,30 @@ fn wrist_singularity_keeps_the_reference_wrist_angle() {
     let target = chain.tip_pose(&truth).unwrap();
     let nearest = solver.solve_nearest(&target, &truth).unwrap();
     let (position, angle) = pose_error(&chain, &nearest, &target);
-    assert!(position < 1e-9 && angle < 1e-9);
+    assert!(
+        position < 1e-9 && angle < 1e-9,
+        "{nearest:?}: {position} m, {angle} rad"
+    );
     assert!((nearest[5] - truth[5]).abs() < 1e-9, "{nearest:?}");
     assert!((nearest[3] - truth[3]).abs() < 1e-9, "{nearest:?}");
+}
+
+#[test]
+fn every_branch_stays_accurate_as_the_wrist_approaches_singularity() {
+    let chain = jaka_c5::chain();
+    let solver = C5Solver::jaka_c5();
+    for theta5 in [1e-3, 1e-6, 1e-9, 1e-12, 0.0, -1e-10, PI - 1e-9] {
+        let truth = [0.2, 1.0, -0.7, 0.3, theta5, 0.5];
+        let target = chain.tip_pose(&truth).unwrap();
+        let solutions = solver.solve(&target).unwrap();
+        for q in solutions.iter() {
+            let (position, angle) = pose_error(&chain, q, &target);
+            assert!(
+                position < 1e-9 && angle < 1e-9,
+                "θ5 = {theta5}: {q:?} off by {position} m, {angle} rad"
+            );
+        }
+    }
 }
 
 #[test]
