@@ -132,6 +132,7 @@ pub enum IkError {
 pub struct NumericalIk {
     options: NumericalIkOptions,
     joint_frames: Vec<Isometry3<f64>>,
+    candidate_frames: Vec<Isometry3<f64>>,
     jacobian: Matrix6xX<f64>,
     q: Vec<f64>,
     candidate: Vec<f64>,
@@ -185,6 +186,25 @@ fn project_into_limits(chain: &Chain, q: &mut [f64]) {
     }
 }
 
+/// Fills `frames` for `q` and returns the tip error and tip pose.
+fn tip_error(
+    chain: &Chain,
+    q: &[f64],
+    target: &Isometry3<f64>,
+    frames: &mut [Isometry3<f64>],
+) -> (TipError, Isometry3<f64>) {
+    chain.joint_frames_unchecked(q, frames);
+    let tip = chain.tip_from_joint_frames(frames);
+    let error = TipError {
+        linear: target.translation.vector - tip.translation.vector,
+        // Rotation vector of target * tip⁻¹: the base-frame angular
+        // velocity direction that turns the tip onto the target, which
+        // is what the geometric Jacobian's lower rows map to.
+        angular: (target.rotation * tip.rotation.inverse()).scaled_axis(),
+    };
+    (error, tip)
+}
+
 impl NumericalIk {
     /// A solver sized for `chain`.
     pub fn new(chain: &Chain, options: NumericalIkOptions) -> NumericalIk {
@@ -192,6 +212,7 @@ impl NumericalIk {
         NumericalIk {
             options,
             joint_frames: vec![Isometry3::identity(); n],
+            candidate_frames: vec![Isometry3::identity(); n],
             jacobian: Matrix6xX::zeros(n),
             q: vec![0.0; n],
             candidate: vec![0.0; n],
@@ -237,24 +258,6 @@ impl NumericalIk {
             });
         }
         Ok(())
-    }
-
-    fn tip_error(
-        &mut self,
-        chain: &Chain,
-        q: &[f64],
-        target: &Isometry3<f64>,
-    ) -> (TipError, Isometry3<f64>) {
-        chain.joint_frames_unchecked(q, &mut self.joint_frames);
-        let tip = chain.tip_from_joint_frames(&self.joint_frames);
-        let error = TipError {
-            linear: target.translation.vector - tip.translation.vector,
-            // Rotation vector of target * tip⁻¹: the base-frame angular
-            // velocity direction that turns the tip onto the target, which
-            // is what the geometric Jacobian's lower rows map to.
-            angular: (target.rotation * tip.rotation.inverse()).scaled_axis(),
-        };
-        (error, tip)
     }
 
     /// Solves for a configuration within limits whose tip reaches `target`
@@ -334,9 +337,7 @@ impl NumericalIk {
     /// configuration in `self.q` and returns its error and the FK count.
     fn descend(&mut self, chain: &Chain, target: &Isometry3<f64>) -> (TipError, usize) {
         let options = self.options;
-        let q = std::mem::take(&mut self.q);
-        let (mut error, mut tip) = self.tip_error(chain, &q, target);
-        self.q = q;
+        let (mut error, mut tip) = tip_error(chain, &self.q, target, &mut self.joint_frames);
         let mut cost = error.cost(options.mode);
         let mut damping = options.initial_damping;
         let mut evaluations = 1;
@@ -369,25 +370,18 @@ impl NumericalIk {
                 *c = q + scale * dq;
             }
             project_into_limits(chain, &mut self.candidate);
-            let candidate = std::mem::take(&mut self.candidate);
-            let (candidate_error, candidate_tip) = self.tip_error(chain, &candidate, target);
-            self.candidate = candidate;
+            let (candidate_error, candidate_tip) =
+                tip_error(chain, &self.candidate, target, &mut self.candidate_frames);
             evaluations += 1;
             let candidate_cost = candidate_error.cost(options.mode);
             if candidate_cost < cost {
                 std::mem::swap(&mut self.q, &mut self.candidate);
+                std::mem::swap(&mut self.joint_frames, &mut self.candidate_frames);
                 error = candidate_error;
                 tip = candidate_tip;
                 cost = candidate_cost;
                 damping = (damping * 0.5).max(1e-9);
             } else {
-                // The frames now belong to the rejected candidate; redo them
-                // for the current configuration before the next Jacobian.
-                let q = std::mem::take(&mut self.q);
-                let (e, t) = self.tip_error(chain, &q, target);
-                self.q = q;
-                error = e;
-                tip = t;
                 damping *= 4.0;
                 if damping > 1e4 {
                     break;
