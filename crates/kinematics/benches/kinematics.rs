@@ -90,6 +90,13 @@ fn forward(c: &mut Criterion) {
         })
     });
     group.finish();
+    // One tip pose: the unit the IK figures are compared with.
+    c.bench_function("tip_pose", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            black_box(chain.tip_pose(black_box(&qs[i])).unwrap());
+        })
+    });
     c.bench_function("jacobian", |b| {
         b.iter(|| {
             i = (i + 1) & 255;

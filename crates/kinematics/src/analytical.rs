@@ -114,8 +114,9 @@ pub enum AnalyticalIkError {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct C5Solver {
-    /// `Rx(α0) Tx(a0) Tz(d1)`: base frame to the shoulder, before θ1.
-    base_to_shoulder: Isometry3<f64>,
+    /// Inverse of `Rx(α0) Tx(a0) Tz(d1)` (base frame to the shoulder,
+    /// before θ1), precomputed because every solve starts with it.
+    shoulder_from_base: Isometry3<f64>,
     a2: f64,
     a3: f64,
     /// `d2 + d3 + d4`, the total offset along the parallel axes.
@@ -230,8 +231,11 @@ impl C5Solver {
             }
         }
         Ok(C5Solver {
-            base_to_shoulder: Isometry3::from_parts(Translation3::identity(), rot_x(rows[0].alpha))
-                * Isometry3::translation(rows[0].a, 0.0, rows[0].d),
+            shoulder_from_base: (Isometry3::from_parts(
+                Translation3::identity(),
+                rot_x(rows[0].alpha),
+            ) * Isometry3::translation(rows[0].a, 0.0, rows[0].d))
+            .inverse(),
             a2: rows[2].a,
             a3: rows[3].a,
             offset_along_parallel: rows[1].d + rows[2].d + rows[3].d,
@@ -276,7 +280,7 @@ impl C5Solver {
             solutions: [[0.0; 6]; 8],
             len: 0,
         };
-        let local = self.base_to_shoulder.inverse() * target;
+        let local = self.shoulder_from_base * target;
         let rotation = local.rotation.to_rotation_matrix();
         let r6 = rotation.matrix();
         let (x6, y6, z6) = (
