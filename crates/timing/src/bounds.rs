@@ -18,29 +18,41 @@ use crate::trajectory::Piece;
 
 /// Largest (bound on |q̇ᵢ|) / vᵢ and (bound on |q̈ᵢ|) / aᵢ over all joints and pieces. Both at
 /// most 1 means the trajectory is within its limits at every time.
+/// Each piece is evaluated at this many equal sub-intervals' ends, and the interpolation bound
+/// applied per sub-interval: the bound's slack shrinks with its square. Four keeps the
+/// certification slow-down within about 0.1 % of the true violation (measured against 64).
+const CHECK_SUBDIVISIONS: usize = 4;
+
 pub(crate) fn limit_ratios(
     segments: &[Segment],
     pieces: &[Piece],
     limits: &JointLimits,
 ) -> (f64, f64) {
+    let m = CHECK_SUBDIVISIONS;
     let n = limits.joint_count();
     let mut q = vec![0.0; n];
-    let (mut d1_start, mut d2_start) = (vec![0.0; n], vec![0.0; n]);
-    let (mut d1_end, mut d2_end) = (vec![0.0; n], vec![0.0; n]);
+    let mut tangent = vec![vec![0.0; n]; m + 1];
+    let mut curvature = vec![vec![0.0; n]; m + 1];
+    let mut x = [0.0; CHECK_SUBDIVISIONS + 1];
     let mut velocity_ratio: f64 = 0.0;
     let mut acceleration_ratio: f64 = 0.0;
     for piece in pieces {
         let segment = &segments[piece.segment];
-        segment.evaluate(piece.s_start, &mut q, &mut d1_start, &mut d2_start);
-        segment.evaluate(piece.s_end, &mut q, &mut d1_end, &mut d2_end);
         let x_start = piece.speed_start * piece.speed_start;
         let x_end = piece.speed_end * piece.speed_end;
+        // x = ṡ² is linear in s on a piece.
+        for k in 0..=m {
+            let f = k as f64 / m as f64;
+            x[k] = x_start * (1.0 - f) + x_end * f;
+            let s = piece.s_start + f * (piece.s_end - piece.s_start);
+            segment.evaluate(s, &mut q, &mut tangent[k], &mut curvature[k]);
+        }
         let x_max = x_start.max(x_end);
         let u = piece.path_acceleration;
         let r = segment.radius();
-        let delta = piece.s_end - piece.s_start;
+        let sub_length = (piece.s_end - piece.s_start) / m as f64;
         let (velocity_slack, acceleration_slack) = if r.is_finite() {
-            let w = delta * delta / 8.0;
+            let w = sub_length * sub_length / 8.0;
             (
                 w * (4.0 * x_max / (r * r) + 8.0 * u.abs() / r),
                 w * (5.0 * u.abs() / (r * r) + x_max / (r * r * r)),
@@ -49,14 +61,16 @@ pub(crate) fn limit_ratios(
             (0.0, 0.0)
         };
         for j in 0..n {
-            let speed_sq = (d1_start[j] * d1_start[j] * x_start).max(d1_end[j] * d1_end[j] * x_end)
-                + velocity_slack;
-            velocity_ratio = velocity_ratio.max(speed_sq.sqrt() / limits.velocity()[j]);
-            let acceleration = (d1_start[j] * u + d2_start[j] * x_start)
-                .abs()
-                .max((d1_end[j] * u + d2_end[j] * x_end).abs())
-                + acceleration_slack;
-            acceleration_ratio = acceleration_ratio.max(acceleration / limits.acceleration()[j]);
+            let mut speed_sq: f64 = 0.0;
+            let mut acceleration: f64 = 0.0;
+            for k in 0..=m {
+                speed_sq = speed_sq.max(tangent[k][j] * tangent[k][j] * x[k]);
+                acceleration = acceleration.max((tangent[k][j] * u + curvature[k][j] * x[k]).abs());
+            }
+            velocity_ratio =
+                velocity_ratio.max((speed_sq + velocity_slack).sqrt() / limits.velocity()[j]);
+            acceleration_ratio = acceleration_ratio
+                .max((acceleration + acceleration_slack) / limits.acceleration()[j]);
         }
     }
     (velocity_ratio, acceleration_ratio)

@@ -104,6 +104,22 @@ pub fn time_optimal(
     limits: &JointLimits,
     options: TimeOptimalOptions,
 ) -> Result<Trajectory, TimingError> {
+    let (pieces, _) = certified_pieces(path, limits, options)?;
+    Ok(Trajectory::from_pieces(
+        path.start.clone(),
+        path.end.clone(),
+        path.segments.clone(),
+        pieces,
+    ))
+}
+
+/// The solver's pieces after certification, and the uniform slow-down factor (≥ 1) the
+/// certification applied.
+fn certified_pieces(
+    path: &GeometricPath,
+    limits: &JointLimits,
+    options: TimeOptimalOptions,
+) -> Result<(Vec<Piece>, f64), TimingError> {
     limits.check_joint_count(path.joint_count())?;
     let step = options.arc_step_angle;
     if !(step.is_finite() && step > 0.0 && step <= 1.0) {
@@ -118,8 +134,8 @@ pub fn time_optimal(
         tangent: vec![0.0; n],
         curvature: vec![0.0; n],
         position: vec![0.0; n],
-        lower: Vec::with_capacity(2 * n + 1),
-        upper: Vec::with_capacity(2 * n + 1),
+        lower: Vec::with_capacity(3 * n + 1),
+        upper: Vec::with_capacity(4 * n + 1),
         x_cap: f64::INFINITY,
         stage_upper: Vec::new(),
         stage_upper_range: Vec::new(),
@@ -151,16 +167,11 @@ pub fn time_optimal(
         run_start = run_end;
     }
     let (velocity_ratio, acceleration_ratio) = limit_ratios(&path.segments, &pieces, limits);
-    let slow_down = velocity_ratio.max(acceleration_ratio.sqrt());
+    let slow_down = velocity_ratio.max(acceleration_ratio.sqrt()).max(1.0);
     if slow_down > 1.0 {
         slow_pieces_down(&mut pieces, slow_down);
     }
-    Ok(Trajectory::from_pieces(
-        path.start.clone(),
-        path.end.clone(),
-        path.segments.clone(),
-        pieces,
-    ))
+    Ok((pieces, slow_down))
 }
 
 /// Slows pieces down uniformly by `factor` ≥ 1: velocities scale by 1/factor,
@@ -274,9 +285,9 @@ fn solve_run(
 }
 
 /// Fills the workspace with the lower and upper bounds on u, as lines in x, for one arc
-/// interval: each joint's acceleration limit at both ends of the interval (the far end
-/// through x_{k+1} = x + 2Δu), the velocity limit at the near end, and staying within
-/// [0, `next`] at the far end.
+/// interval: each joint's acceleration limit at the start, middle and end of the interval
+/// (through x + Δu and x + 2Δu), the velocity limit at the start and middle, and staying
+/// within [0, `next`] at the end.
 fn arc_bounds(
     segment: &Segment,
     stage: &Stage,
@@ -297,22 +308,30 @@ fn arc_bounds(
     upper.clear();
     let delta = stage.length;
     let mut x_cap = f64::INFINITY;
-    for (end, s) in [stage.s_start, stage.s_start + delta]
-        .into_iter()
-        .enumerate()
-    {
+    // Start, middle and end of the interval: x there is x, x + Δu and x + 2Δu. The middle
+    // row keeps the bulge between the ends (where q' and q'' rotate) small.
+    for (fraction, s) in [
+        (0.0, stage.s_start),
+        (0.5, stage.s_start + 0.5 * delta),
+        (1.0, stage.s_start + delta),
+    ] {
         segment.evaluate(s, position, tangent, curvature);
+        let reach = 2.0 * delta * fraction;
         for j in 0..tangent.len() {
             let a = limits.acceleration()[j];
-            let (alpha, beta) = if end == 0 {
-                if tangent[j] != 0.0 {
-                    let v = limits.velocity()[j] / tangent[j];
+            if tangent[j] != 0.0 {
+                let v = limits.velocity()[j] / tangent[j];
+                if fraction == 0.0 {
                     x_cap = x_cap.min(v * v);
+                } else if fraction == 0.5 {
+                    // x + Δu ≤ (vᵢ/q'ᵢ)², as an upper bound on u.
+                    upper.push(Bound {
+                        p: v * v / (0.5 * reach),
+                        q: -1.0 / (0.5 * reach),
+                    });
                 }
-                (tangent[j], curvature[j])
-            } else {
-                (tangent[j] + 2.0 * delta * curvature[j], curvature[j])
-            };
+            }
+            let (alpha, beta) = (tangent[j] + reach * curvature[j], curvature[j]);
             // Below this |α| the row is, to rounding, a bound on x alone.
             if alpha.abs() < 1e-12 {
                 if beta != 0.0 {
@@ -434,15 +453,29 @@ fn push_line_profile(
     for w in breaks.windows(2) {
         if w[1] > w[0] {
             let (x0, x1) = (profile(w[0]), profile(w[1]));
-            push_piece(
-                pieces,
-                stage.segment,
-                stage.s_start + w[0],
-                stage.s_start + w[1],
-                x0,
-                x1,
-                grid_point,
-            )?;
+            // The path acceleration is the slope of the active branch, taken from the branch
+            // rather than from (x1 − x0)/(2Δ): rounding in a break point can leave a piece of
+            // length 1e-17 whose difference quotient is noise.
+            let mid = 0.5 * (w[0] + w[1]);
+            let rising = x_start + 2.0 * acceleration * mid;
+            let falling = x_end_cap + 2.0 * acceleration * (length - mid);
+            let path_acceleration = if rising <= x_cruise.min(falling) {
+                acceleration
+            } else if falling <= x_cruise {
+                -acceleration
+            } else {
+                0.0
+            };
+            let length = w[1] - w[0];
+            pieces.push(Piece {
+                segment: stage.segment,
+                s_start: stage.s_start + w[0],
+                s_end: stage.s_start + w[1],
+                speed_start: x0.sqrt(),
+                speed_end: x1.sqrt(),
+                path_acceleration,
+                duration: checked_duration(length, x0, x1, grid_point)?,
+            });
             x_end = x1;
         }
     }
@@ -458,33 +491,85 @@ fn push_piece(
     x_end: f64,
     grid_point: usize,
 ) -> Result<(), TimingError> {
-    let speed_start = x_start.max(0.0).sqrt();
-    let speed_end = x_end.max(0.0).sqrt();
     let length = s_end - s_start;
-    let duration = 2.0 * length / (speed_start + speed_end);
-    if !(duration.is_finite() && duration >= 0.0) {
-        return Err(TimingError::Numerical {
-            grid_point,
-            reason: "the path speed is zero across a whole interval",
-        });
-    }
     pieces.push(Piece {
         segment,
         s_start,
         s_end,
-        speed_start,
-        speed_end,
+        speed_start: x_start.max(0.0).sqrt(),
+        speed_end: x_end.max(0.0).sqrt(),
         path_acceleration: (x_end - x_start) / (2.0 * length),
-        duration,
+        duration: checked_duration(length, x_start, x_end, grid_point)?,
     });
     Ok(())
+}
+
+/// Time to cover `length` with ṡ² going linearly from `x_start` to `x_end`.
+fn checked_duration(
+    length: f64,
+    x_start: f64,
+    x_end: f64,
+    grid_point: usize,
+) -> Result<f64, TimingError> {
+    let duration = 2.0 * length / (x_start.max(0.0).sqrt() + x_end.max(0.0).sqrt());
+    if duration.is_finite() && duration >= 0.0 {
+        Ok(duration)
+    } else {
+        Err(TimingError::Numerical {
+            grid_point,
+            reason: "the path speed is zero across a whole interval",
+        })
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{BlendOptions, JointPath, blend_corners};
+    use nalgebra::DVector;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    /// The certification must cost little: a large slow-down means the solver produced
+    /// pieces that break the limits (once, a 1e-17 rad piece with a noisy acceleration
+    /// slowed a whole 50-waypoint trajectory by √2 while every test stayed green).
+    #[test]
+    fn certification_slow_down_stays_small() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut worst: f64 = 1.0;
+        for _ in 0..20 {
+            let mut q = vec![0.0; 6];
+            let mut rows = vec![q.clone()];
+            for _ in 1..30 {
+                for v in &mut q {
+                    *v = (*v + rng.random_range(-0.4..0.4f64)).clamp(-2.5, 2.5);
+                }
+                rows.push(q.clone());
+            }
+            let path = JointPath::from_rows(&rows).unwrap();
+            let limits = JointLimits::new(
+                DVector::from_fn(6, |_, _| rng.random_range(0.5..3.5)),
+                DVector::from_fn(6, |_, _| rng.random_range(2.0..15.0)),
+            )
+            .unwrap();
+            let deviation = rng.random_range(0.0..0.3);
+            let blended = blend_corners(
+                &path,
+                BlendOptions::with_max_deviation(deviation),
+                |_, _| true,
+            )
+            .unwrap();
+            let (_, slow_down) =
+                certified_pieces(&blended, &limits, TimeOptimalOptions::default()).unwrap();
+            worst = worst.max(slow_down);
+            let polyline = GeometricPath::polyline(&path);
+            let (_, exact) =
+                certified_pieces(&polyline, &limits, TimeOptimalOptions::default()).unwrap();
+            // Lines are solved exactly: only rounding may remain.
+            assert!(exact <= 1.0 + 1e-12, "polyline slow-down {exact}");
+        }
+        assert!(worst < 1.005, "worst slow-down {worst}");
+    }
 
     /// Newton on the concave gap must land on the brute-force answer for bounds shaped like
     /// the solver's: pairs (±c/|α|, −β/α) per row, plus the two target rows.
