@@ -7,8 +7,9 @@
 //!    [`remove_collinear`].
 //! 2. **Smooth**: [`blend_corners`] replaces corners by circular arcs within a deviation
 //!    bound and re-checks the result against the same motion check.
-//! 3. **Time**: [`time_optimal`] (reachability analysis along the path) or the
-//!    [`trapezoidal`] baseline (stop at every waypoint).
+//! 3. **Time**: [`time_optimal`] (reachability analysis along the path), the
+//!    [`trapezoidal`] baseline (stop at every waypoint) or the jerk-limited [`s_curve`]
+//!    baseline.
 //! 4. **Use**: sample the [`Trajectory`] at any time or at the 8 ms control period, export
 //!    it with [`to_csv`] / [`to_json`], measure it with [`trajectory_metrics`].
 //!
@@ -35,6 +36,7 @@ mod geometry;
 mod limits;
 mod metrics;
 mod path;
+mod s_curve;
 mod shorten;
 mod time_optimal;
 mod trajectory;
@@ -47,6 +49,7 @@ pub use geometry::{GeometricPath, Segment};
 pub use limits::JointLimits;
 pub use metrics::{ABRUPT_ANGLE, ABRUPT_WINDOW, TrajectoryMetrics, trajectory_metrics};
 pub use path::JointPath;
+pub use s_curve::s_curve;
 pub use shorten::{ShortcutOptions, remove_collinear, shortcut};
 pub use time_optimal::{TimeOptimalOptions, time_optimal};
 pub use trajectory::{DEFAULT_CONTROL_PERIOD, JointState, Trajectory};

@@ -182,6 +182,7 @@ fn slow_pieces_down(pieces: &mut [Piece], factor: f64) {
         piece.speed_start /= factor;
         piece.speed_end /= factor;
         piece.path_acceleration /= factor * factor;
+        piece.path_jerk /= factor * factor * factor;
     }
 }
 
@@ -474,6 +475,7 @@ fn push_line_profile(
                 speed_start: x0.sqrt(),
                 speed_end: x1.sqrt(),
                 path_acceleration,
+                path_jerk: 0.0,
                 duration: checked_duration(length, x0, x1, grid_point)?,
             });
             x_end = x1;
@@ -499,6 +501,7 @@ fn push_piece(
         speed_start: x_start.max(0.0).sqrt(),
         speed_end: x_end.max(0.0).sqrt(),
         path_acceleration: (x_end - x_start) / (2.0 * length),
+        path_jerk: 0.0,
         duration: checked_duration(length, x_start, x_end, grid_point)?,
     });
     Ok(())

@@ -49,8 +49,10 @@ pub(crate) struct Piece {
     pub speed_start: f64,
     /// Path speed ṡ at the end.
     pub speed_end: f64,
-    /// Constant path acceleration s̈.
+    /// Path acceleration s̈ at the start (constant unless `path_jerk` is non-zero).
     pub path_acceleration: f64,
+    /// Constant path jerk; zero for the acceleration-limited profiles.
+    pub path_jerk: f64,
     /// Duration of the piece.
     pub duration: f64,
 }
@@ -58,7 +60,8 @@ pub(crate) struct Piece {
 /// A joint trajectory that starts and ends at rest, sampled exactly at any time.
 ///
 /// Internally a geometric path (lines and circular arcs) and, on each piece, a constant path
-/// acceleration: s(t) = s₀ + ṡ₀τ + ½s̈τ², q̇ = q'(s)ṡ, q̈ = q'(s)s̈ + q''(s)ṡ². Built by
+/// jerk (zero except for the S-curve): s(t) = s₀ + ṡ₀τ + ½s̈₀τ² + ⅙s⃛τ³, q̇ = q'(s)ṡ,
+/// q̈ = q'(s)s̈ + q''(s)ṡ². Built by
 /// [`crate::time_optimal`] or [`crate::trapezoidal`].
 ///
 /// Before time 0 the robot holds the start; from [`Trajectory::duration`] on it holds the
@@ -235,9 +238,10 @@ impl Trajectory {
         let n = self.joint_count();
         let mut states = Vec::with_capacity(2 * self.pieces.len());
         for piece in &self.pieces {
-            for (s, speed) in [
-                (piece.s_start, piece.speed_start),
-                (piece.s_end, piece.speed_end),
+            let acceleration_end = piece.path_acceleration + piece.path_jerk * piece.duration;
+            for (s, speed, path_acceleration) in [
+                (piece.s_start, piece.speed_start, piece.path_acceleration),
+                (piece.s_end, piece.speed_end, acceleration_end),
             ] {
                 let mut state = JointState::zeros(n);
                 let q = state.position.as_mut_slice();
@@ -245,7 +249,7 @@ impl Trajectory {
                 let ddq = state.acceleration.as_mut_slice();
                 self.segments[piece.segment].evaluate(s, q, dq, ddq);
                 for j in 0..n {
-                    ddq[j] = dq[j] * piece.path_acceleration + ddq[j] * speed * speed;
+                    ddq[j] = dq[j] * path_acceleration + ddq[j] * speed * speed;
                     dq[j] *= speed;
                 }
                 states.push(state);
@@ -329,13 +333,15 @@ impl Trajectory {
         }
         let piece = &self.pieces[index];
         let tau = t - self.piece_times[index];
-        let s =
-            (piece.s_start + piece.speed_start * tau + 0.5 * piece.path_acceleration * tau * tau)
-                .clamp(
-                    piece.s_start.min(piece.s_end),
-                    piece.s_end.max(piece.s_start),
-                );
-        let speed = (piece.speed_start + piece.path_acceleration * tau).max(0.0);
+        let jerk = piece.path_jerk;
+        let s = (piece.s_start
+            + tau * (piece.speed_start + tau * (0.5 * piece.path_acceleration + tau * jerk / 6.0)))
+            .clamp(
+                piece.s_start.min(piece.s_end),
+                piece.s_end.max(piece.s_start),
+            );
+        let speed =
+            (piece.speed_start + tau * (piece.path_acceleration + 0.5 * jerk * tau)).max(0.0);
         let kernel = &self.kernels[index];
         let vectors = &self.flat[kernel.offset..kernel.offset + 3 * n];
         let (first, rest) = vectors.split_at(n);
@@ -343,7 +349,7 @@ impl Trajectory {
         let q = state.position.as_mut_slice();
         let dq = state.velocity.as_mut_slice();
         let ddq = state.acceleration.as_mut_slice();
-        let u = piece.path_acceleration;
+        let u = piece.path_acceleration + jerk * tau;
         if kernel.angle.is_nan() {
             // Line: first = start, second = end, third = direction. (1 − f)a + fb is exact at
             // both ends.
@@ -514,6 +520,7 @@ mod tests {
             let index = trajectory.piece_times.partition_point(|s| *s <= t) - 1;
             let piece = &trajectory.pieces[index];
             let tau = t - trajectory.piece_times[index];
+            assert_eq!(piece.path_jerk, 0.0);
             let s = (piece.s_start
                 + piece.speed_start * tau
                 + 0.5 * piece.path_acceleration * tau * tau)

@@ -88,6 +88,7 @@ fn push_trapezoid(
         speed_start: 0.0,
         speed_end: peak_speed,
         path_acceleration: acceleration_limit,
+        path_jerk: 0.0,
         duration: ramp_time,
     });
     if cruise_length > 0.0 {
@@ -98,6 +99,7 @@ fn push_trapezoid(
             speed_start: peak_speed,
             speed_end: peak_speed,
             path_acceleration: 0.0,
+            path_jerk: 0.0,
             duration: cruise_length / peak_speed,
         });
     }
@@ -108,6 +110,7 @@ fn push_trapezoid(
         speed_start: peak_speed,
         speed_end: 0.0,
         path_acceleration: -acceleration_limit,
+        path_jerk: 0.0,
         duration: ramp_time,
     });
 }
