@@ -169,9 +169,88 @@ fn numerical_ik_distribution() {
     );
 }
 
+/// CPU time this thread has run, in nanoseconds, from the kernel's
+/// scheduler statistics; `None` where `/proc` does not provide it.
+fn thread_cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
+
+/// Per-call time of `f`, as this thread's CPU time over many calls. On the
+/// shared 2-core machine wall-clock figures swing by 2× with the other
+/// engineers' builds; CPU time leaves out the time the bench was not
+/// running. The kernel updates the figure at scheduler ticks, so it is
+/// read once around 400 000 calls (hundreds of milliseconds) and given as a
+/// mean; the median wall time of 200 batches is printed beside it.
+fn batch_quantiles(name: &str, mut f: impl FnMut()) {
+    const BATCH: usize = 2000;
+    const BATCHES: usize = 200;
+    for _ in 0..BATCH * 5 {
+        f();
+    }
+    let mut wall = Vec::with_capacity(BATCHES);
+    let cpu_before = thread_cpu_ns();
+    for _ in 0..BATCHES {
+        let t = Instant::now();
+        for _ in 0..BATCH {
+            f();
+        }
+        wall.push(t.elapsed().as_secs_f64() * 1e9 / BATCH as f64);
+    }
+    let cpu = cpu_before
+        .zip(thread_cpu_ns())
+        .map(|(before, after)| (after - before) as f64 / (BATCH * BATCHES) as f64);
+    wall.sort_by(f64::total_cmp);
+    match cpu {
+        Some(cpu) => println!(
+            "{name}: CPU time per call {cpu:.0} ns (mean of {} calls); wall per call: batch min {:.0} ns, median {:.0} ns",
+            BATCH * BATCHES,
+            wall[0],
+            wall[BATCHES / 2]
+        ),
+        None => println!(
+            "{name}: wall per call median {:.0} ns (no CPU-time source)",
+            wall[BATCHES / 2]
+        ),
+    }
+}
+
+/// The same operations as the criterion benches, timed by
+/// [`batch_quantiles`].
+fn uncontended_estimates() {
+    let chain = jaka_c5::chain();
+    let qs = configurations(256, 1);
+    let poses = targets(256, 2);
+    let solver = C5Solver::jaka_c5();
+    let mut frames = chain.new_frames();
+    let mut naive = [Matrix4::identity(); 6];
+    let mut i = 0;
+    batch_quantiles("forward_kinematics_all_frames/dh_chain", || {
+        i = (i + 1) & 255;
+        chain
+            .forward_kinematics(black_box(&qs[i]), &mut frames)
+            .unwrap();
+        black_box(frames.links()[6]);
+    });
+    batch_quantiles("forward_kinematics_all_frames/naive_4x4_baseline", || {
+        i = (i + 1) & 255;
+        naive_fk(black_box(&qs[i]), &mut naive);
+        black_box(naive[5]);
+    });
+    batch_quantiles("tip_pose", || {
+        i = (i + 1) & 255;
+        black_box(chain.tip_pose(black_box(&qs[i])).unwrap());
+    });
+    batch_quantiles("analytical_ik_all_branches", || {
+        i = (i + 1) & 255;
+        black_box(solver.solve(black_box(&poses[i])).unwrap());
+    });
+}
+
 criterion_group!(benches, forward, inverse);
 
 fn main() {
+    uncontended_estimates();
     numerical_ik_distribution();
     benches();
     Criterion::default().configure_from_args().final_summary();
