@@ -292,8 +292,12 @@ impl C5Solver {
         let d = self.offset_along_parallel;
         let r = wrist.x.hypot(wrist.y);
         let free_theta = |i: usize| free.map_or(0.0, |q| q[i] + self.theta_offsets[i]);
-        let theta1_candidates: [f64; 2] = if r < 1e-12 && d.abs() < 1e-12 {
-            [free_theta(0); 2]
+        // Each candidate is (θ1, sin θ1, cos θ1); the sines and cosines come
+        // from the wrist coordinates directly, which saves two sin_cos calls.
+        let theta1_candidates: [(f64, f64, f64); 2] = if r < 1e-12 && d.abs() < 1e-12 {
+            let t = free_theta(0);
+            let (s, c) = t.sin_cos();
+            [(t, s, c); 2]
         } else {
             let ratio = d / r;
             if ratio.abs() > 1.0 + 1e-12 {
@@ -304,14 +308,27 @@ impl C5Solver {
                     ),
                 });
             }
-            let phi = wrist.y.atan2(wrist.x);
-            let shift = ratio.clamp(-1.0, 1.0).asin();
-            [phi + shift, phi + PI - shift]
+            // θ1 = φ + ψ or φ + π − ψ, with φ the wrist azimuth and
+            // sin ψ = D / r.
+            let (sin_phi, cos_phi) = (wrist.y / r, wrist.x / r);
+            let sin_psi = ratio.clamp(-1.0, 1.0);
+            let cos_psi = (1.0 - sin_psi * sin_psi).sqrt();
+            let first = (
+                sin_phi * cos_psi + cos_phi * sin_psi,
+                cos_phi * cos_psi - sin_phi * sin_psi,
+            );
+            let second = (
+                -sin_phi * cos_psi + cos_phi * sin_psi,
+                -cos_phi * cos_psi - sin_phi * sin_psi,
+            );
+            [
+                (first.0.atan2(first.1), first.0, first.1),
+                (second.0.atan2(second.1), second.0, second.1),
+            ]
         };
         let (a2, a3) = (self.a2, self.a3);
         let mut planar_failure = None;
-        for theta1 in theta1_candidates {
-            let (s1, c1) = theta1.sin_cos();
+        for (theta1, s1, c1) in theta1_candidates {
             let z2 = Vector3::new(s1, -c1, 0.0);
             // z2 in flange coordinates is (s5 c6, −s5 s6, c5). Taking θ5
             // from atan2 rather than acos keeps it accurate near 0 and π,
