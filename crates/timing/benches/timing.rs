@@ -7,7 +7,7 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use fieldtree_timing::{
     BlendOptions, GeometricPath, JointLimits, JointPath, JointState, TimeOptimalOptions,
-    blend_corners, time_optimal, trapezoidal,
+    blend_corners, s_curve, time_optimal, trapezoidal,
 };
 use nalgebra::DVector;
 use rand::{RngExt, SeedableRng};
@@ -52,6 +52,10 @@ fn parameterisation(c: &mut Criterion) {
     group.bench_function("trapezoidal", |b| {
         b.iter(|| trapezoidal(black_box(&path), &limits).unwrap())
     });
+    let jerk = DVector::from_element(6, 40.0 * std::f64::consts::PI);
+    group.bench_function("s_curve", |b| {
+        b.iter(|| s_curve(black_box(&path), &limits, &jerk).unwrap())
+    });
     group.bench_function("blend_corners", |b| {
         b.iter(|| {
             blend_corners(
@@ -83,6 +87,21 @@ fn sampling(c: &mut Criterion) {
         let mut state = JointState::zeros(6);
         b.iter(|| {
             for t in &times {
+                trajectory.sample_into(black_box(*t), &mut state).unwrap();
+            }
+            black_box(&state);
+        })
+    });
+    group.finish();
+
+    // The controller's use: every 1 ms tick in order.
+    let ticks = trajectory.sample_times(1e-3).unwrap();
+    let mut group = c.benchmark_group("sample_6_joints_in_order");
+    group.throughput(Throughput::Elements(ticks.len() as u64));
+    group.bench_function("sample_into_every_1ms", |b| {
+        let mut state = JointState::zeros(6);
+        b.iter(|| {
+            for t in &ticks {
                 trajectory.sample_into(black_box(*t), &mut state).unwrap();
             }
             black_box(&state);

@@ -30,7 +30,6 @@ pub(crate) fn limit_ratios(
 ) -> (f64, f64) {
     let m = CHECK_SUBDIVISIONS;
     let n = limits.joint_count();
-    let mut q = vec![0.0; n];
     let mut tangent = vec![vec![0.0; n]; m + 1];
     let mut curvature = vec![vec![0.0; n]; m + 1];
     let mut x = [0.0; CHECK_SUBDIVISIONS + 1];
@@ -41,12 +40,11 @@ pub(crate) fn limit_ratios(
         let x_start = piece.speed_start * piece.speed_start;
         let x_end = piece.speed_end * piece.speed_end;
         // x = ṡ² is linear in s on a piece.
-        for k in 0..=m {
+        for (k, x) in x.iter_mut().enumerate() {
             let f = k as f64 / m as f64;
-            x[k] = x_start * (1.0 - f) + x_end * f;
-            let s = piece.s_start + f * (piece.s_end - piece.s_start);
-            segment.evaluate(s, &mut q, &mut tangent[k], &mut curvature[k]);
+            *x = x_start * (1.0 - f) + x_end * f;
         }
+        segment.derivatives_along(piece.s_start, piece.s_end, &mut tangent, &mut curvature);
         let x_max = x_start.max(x_end);
         let u = piece.path_acceleration;
         let r = segment.radius();
@@ -63,9 +61,10 @@ pub(crate) fn limit_ratios(
         for j in 0..n {
             let mut speed_sq: f64 = 0.0;
             let mut acceleration: f64 = 0.0;
-            for k in 0..=m {
-                speed_sq = speed_sq.max(tangent[k][j] * tangent[k][j] * x[k]);
-                acceleration = acceleration.max((tangent[k][j] * u + curvature[k][j] * x[k]).abs());
+            for ((tangent, curvature), x) in tangent.iter().zip(&curvature).zip(&x) {
+                let (d1, d2) = (tangent[j], curvature[j]);
+                speed_sq = speed_sq.max(d1 * d1 * x);
+                acceleration = acceleration.max((d1 * u + d2 * x).abs());
             }
             velocity_ratio =
                 velocity_ratio.max((speed_sq + velocity_slack).sqrt() / limits.velocity()[j]);

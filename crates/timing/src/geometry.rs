@@ -9,6 +9,36 @@ use crate::path::JointPath;
 /// motion and a zero length would make the direction undefined.
 pub(crate) const MIN_SEGMENT_LENGTH: f64 = 1e-12;
 
+/// sin δ and cos δ by their Taylor series, to within rounding for |δ| ≤ 1 (the first omitted
+/// terms are below 1/19! ≈ 8e-18).
+#[inline]
+pub(crate) fn sin_cos_small(delta: f64) -> (f64, f64) {
+    // 1/k! for k = 2..=18.
+    const INV: [f64; 17] = {
+        let mut table = [0.0; 17];
+        let mut factorial = 1.0;
+        let mut k = 2;
+        while k <= 18 {
+            factorial *= k as f64;
+            table[k - 2] = 1.0 / factorial;
+            k += 1;
+        }
+        table
+    };
+    let d2 = delta * delta;
+    // Horner in δ²: sin δ / δ = 1 − δ²/3! + δ⁴/5! − …, cos δ = 1 − δ²/2! + δ⁴/4! − ….
+    let mut sin = INV[15]; // 1/17!
+    let mut cos = INV[16]; // 1/18!
+    let mut k = 15;
+    while k >= 3 {
+        sin = INV[k - 2] - d2 * sin; // 1/(k)! with k = 15, 13, …, 3
+        cos = INV[k - 1] - d2 * cos; // 1/(k+1)!
+        k -= 2;
+    }
+    let cos = INV[0] - d2 * cos; // 1/2!
+    (delta * (1.0 - d2 * sin), 1.0 - d2 * cos)
+}
+
 /// One smooth piece of a [`GeometricPath`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum Segment {
@@ -90,6 +120,57 @@ impl Segment {
                     q[j] = center[j] + radius * radial;
                     dq[j] = -sin * x_axis[j] + cos * y_axis[j];
                     ddq[j] = -inv_r * radial;
+                }
+            }
+        }
+    }
+
+    /// First and second arc-length derivatives at `count` + 1 equally spaced points from
+    /// local arc length `s_start` to `s_end`, into `tangents[k]` and `curvatures[k]`. On arcs
+    /// one `sin_cos` and small-angle rotations for the rest, on lines no trigonometry.
+    pub(crate) fn derivatives_along(
+        &self,
+        s_start: f64,
+        s_end: f64,
+        tangents: &mut [Vec<f64>],
+        curvatures: &mut [Vec<f64>],
+    ) {
+        let count = tangents.len() - 1;
+        match self {
+            Segment::Line { direction, .. } => {
+                for (tangent, curvature) in tangents.iter_mut().zip(curvatures.iter_mut()) {
+                    tangent.copy_from_slice(direction.as_slice());
+                    curvature.fill(0.0);
+                }
+            }
+            Segment::Arc {
+                x_axis,
+                y_axis,
+                radius,
+                angle,
+                ..
+            } => {
+                let theta_start = (s_start / radius).clamp(0.0, *angle);
+                let theta_end = (s_end / radius).clamp(0.0, *angle);
+                let (sin_start, cos_start) = theta_start.sin_cos();
+                let inv_r = 1.0 / radius;
+                for k in 0..=count {
+                    let delta = (theta_end - theta_start) * k as f64 / count.max(1) as f64;
+                    let (sin_delta, cos_delta) = if delta.abs() <= 1.0 {
+                        sin_cos_small(delta)
+                    } else {
+                        delta.sin_cos()
+                    };
+                    let cos = cos_start * cos_delta - sin_start * sin_delta;
+                    let sin = sin_start * cos_delta + cos_start * sin_delta;
+                    let rows = tangents[k]
+                        .iter_mut()
+                        .zip(curvatures[k].iter_mut())
+                        .zip(x_axis.as_slice().iter().zip(y_axis.as_slice()));
+                    for ((tangent, curvature), (x, y)) in rows {
+                        *tangent = cos * y - sin * x;
+                        *curvature = -inv_r * (cos * x + sin * y);
+                    }
                 }
             }
         }

@@ -54,9 +54,10 @@ struct Bound {
 
 /// Reusable buffers, so a solve allocates only its output.
 struct Workspace {
-    tangent: Vec<f64>,
-    curvature: Vec<f64>,
-    position: Vec<f64>,
+    /// q' at the start, middle and end of the current interval.
+    tangents: [Vec<f64>; 3],
+    /// q'' at the same three points.
+    curvatures: [Vec<f64>; 3],
     lower: Vec<Bound>,
     upper: Vec<Bound>,
     /// Bound on x alone (velocity limits, and joints whose acceleration row has no u term).
@@ -131,9 +132,8 @@ fn certified_pieces(
     }
     let n = path.joint_count();
     let mut workspace = Workspace {
-        tangent: vec![0.0; n],
-        curvature: vec![0.0; n],
-        position: vec![0.0; n],
+        tangents: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+        curvatures: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
         lower: Vec::with_capacity(3 * n + 1),
         upper: Vec::with_capacity(4 * n + 1),
         x_cap: f64::INFINITY,
@@ -297,9 +297,8 @@ fn arc_bounds(
     workspace: &mut Workspace,
 ) {
     let Workspace {
-        tangent,
-        curvature,
-        position,
+        tangents,
+        curvatures,
         lower,
         upper,
         x_cap: cap,
@@ -311,28 +310,31 @@ fn arc_bounds(
     let mut x_cap = f64::INFINITY;
     // Start, middle and end of the interval: x there is x, x + Δu and x + 2Δu. The middle
     // row keeps the bulge between the ends (where q' and q'' rotate) small.
-    for (fraction, s) in [
-        (0.0, stage.s_start),
-        (0.5, stage.s_start + 0.5 * delta),
-        (1.0, stage.s_start + delta),
-    ] {
-        segment.evaluate(s, position, tangent, curvature);
-        let reach = 2.0 * delta * fraction;
-        for j in 0..tangent.len() {
-            let a = limits.acceleration()[j];
-            if tangent[j] != 0.0 {
-                let v = limits.velocity()[j] / tangent[j];
-                if fraction == 0.0 {
-                    x_cap = x_cap.min(v * v);
-                } else if fraction == 0.5 {
+    segment.derivatives_along(stage.s_start, stage.s_start + delta, tangents, curvatures);
+    let acceleration = limits.acceleration().as_slice();
+    let velocity = limits.velocity().as_slice();
+    // Divisions dominate this loop: one reciprocal per row, shared where possible.
+    let inv_half_reach = 1.0 / delta;
+    for (point, reach) in [0.0, delta, 2.0 * delta].into_iter().enumerate() {
+        let rows = tangents[point]
+            .iter()
+            .zip(&curvatures[point])
+            .zip(acceleration.iter().zip(velocity));
+        for ((&tangent, &curvature), (&a, &v)) in rows {
+            if point < 2 && tangent != 0.0 {
+                let v_over_tangent = v / tangent;
+                let speed_sq_cap = v_over_tangent * v_over_tangent;
+                if point == 0 {
+                    x_cap = x_cap.min(speed_sq_cap);
+                } else {
                     // x + Δu ≤ (vᵢ/q'ᵢ)², as an upper bound on u.
                     upper.push(Bound {
-                        p: v * v / (0.5 * reach),
-                        q: -1.0 / (0.5 * reach),
+                        p: speed_sq_cap * inv_half_reach,
+                        q: -inv_half_reach,
                     });
                 }
             }
-            let (alpha, beta) = (tangent[j] + reach * curvature[j], curvature[j]);
+            let (alpha, beta) = (tangent + reach * curvature, curvature);
             // Below this |α| the row is, to rounding, a bound on x alone.
             if alpha.abs() < 1e-12 {
                 if beta != 0.0 {
@@ -340,15 +342,11 @@ fn arc_bounds(
                 }
                 continue;
             }
-            let q = -beta / alpha;
-            upper.push(Bound {
-                p: a / alpha.abs(),
-                q,
-            });
-            lower.push(Bound {
-                p: -a / alpha.abs(),
-                q,
-            });
+            let inv_alpha = 1.0 / alpha;
+            let q = -beta * inv_alpha;
+            let p = a * inv_alpha.abs();
+            upper.push(Bound { p, q });
+            lower.push(Bound { p: -p, q });
         }
     }
     let inv = 1.0 / (2.0 * delta);
@@ -581,9 +579,8 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for _ in 0..2000 {
             let mut workspace = Workspace {
-                tangent: vec![],
-                curvature: vec![],
-                position: vec![],
+                tangents: [vec![], vec![], vec![]],
+                curvatures: [vec![], vec![], vec![]],
                 lower: vec![],
                 upper: vec![],
                 x_cap: rng.random_range(0.1..50.0),

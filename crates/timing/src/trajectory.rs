@@ -4,7 +4,7 @@
 use nalgebra::DVector;
 
 use crate::error::{TimingError, fmt_value};
-use crate::geometry::Segment;
+use crate::geometry::{Segment, sin_cos_small};
 
 /// The JAKA C5's servo period (8 ms), the default control period for fixed-rate sampling.
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.008;
@@ -103,6 +103,8 @@ pub struct Trajectory {
 /// Per-piece sampling data, precomputed so a sample costs no trigonometric call.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct PieceKernel {
+    /// The piece, copied so a sample reads one record instead of two.
+    piece: Piece,
     /// Offset of the segment's vectors in `flat`.
     offset: usize,
     /// Line length, or arc radius.
@@ -112,36 +114,6 @@ struct PieceKernel {
     /// Arc: cos and sin of the angle where the piece starts.
     cos_start: f64,
     sin_start: f64,
-}
-
-/// sin δ and cos δ by their Taylor series, to within rounding for |δ| ≤ 1 (the first omitted
-/// terms are below 1/19! ≈ 8e-18).
-#[inline]
-fn sin_cos_small(delta: f64) -> (f64, f64) {
-    // 1/k! for k = 2..=18.
-    const INV: [f64; 17] = {
-        let mut table = [0.0; 17];
-        let mut factorial = 1.0;
-        let mut k = 2;
-        while k <= 18 {
-            factorial *= k as f64;
-            table[k - 2] = 1.0 / factorial;
-            k += 1;
-        }
-        table
-    };
-    let d2 = delta * delta;
-    // Horner in δ²: sin δ / δ = 1 − δ²/3! + δ⁴/5! − …, cos δ = 1 − δ²/2! + δ⁴/4! − ….
-    let mut sin = INV[15]; // 1/17!
-    let mut cos = INV[16]; // 1/18!
-    let mut k = 15;
-    while k >= 3 {
-        sin = INV[k - 2] - d2 * sin; // 1/(k)! with k = 15, 13, …, 3
-        cos = INV[k - 1] - d2 * cos; // 1/(k+1)!
-        k -= 2;
-    }
-    let cos = INV[0] - d2 * cos; // 1/2!
-    (delta * (1.0 - d2 * sin), 1.0 - d2 * cos)
 }
 
 impl Trajectory {
@@ -184,6 +156,7 @@ impl Trajectory {
                 let offset = 3 * n * piece.segment;
                 match &segments[piece.segment] {
                     Segment::Line { length, .. } => PieceKernel {
+                        piece: *piece,
                         offset,
                         scale: *length,
                         angle: f64::NAN,
@@ -193,6 +166,7 @@ impl Trajectory {
                     Segment::Arc { radius, angle, .. } => {
                         let (sin_start, cos_start) = (piece.s_start / radius).sin_cos();
                         PieceKernel {
+                            piece: *piece,
                             offset,
                             scale: *radius,
                             angle: *angle,
@@ -331,7 +305,8 @@ impl Trajectory {
         while index + 1 < self.piece_times.len() && self.piece_times[index + 1] <= t {
             index += 1;
         }
-        let piece = &self.pieces[index];
+        let kernel = &self.kernels[index];
+        let piece = &kernel.piece;
         let tau = t - self.piece_times[index];
         let jerk = piece.path_jerk;
         let s = (piece.s_start
@@ -342,7 +317,6 @@ impl Trajectory {
             );
         let speed =
             (piece.speed_start + tau * (piece.path_acceleration + 0.5 * jerk * tau)).max(0.0);
-        let kernel = &self.kernels[index];
         let vectors = &self.flat[kernel.offset..kernel.offset + 3 * n];
         let (first, rest) = vectors.split_at(n);
         let (second, third) = rest.split_at(n);
