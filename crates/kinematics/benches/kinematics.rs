@@ -97,10 +97,20 @@ fn forward(c: &mut Criterion) {
             black_box(chain.tip_pose(black_box(&qs[i])).unwrap());
         })
     });
-    c.bench_function("jacobian", |b| {
+    c.bench_function("jacobian_allocating", |b| {
         b.iter(|| {
             i = (i + 1) & 255;
             black_box(chain.jacobian(black_box(&qs[i])).unwrap());
+        })
+    });
+    let mut jacobian = nalgebra::Matrix6xX::zeros(chain.dof());
+    c.bench_function("jacobian_into_with_all_frames", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            chain
+                .jacobian_into(black_box(&qs[i]), &mut frames, &mut jacobian)
+                .unwrap();
+            black_box(jacobian[(0, 0)]);
         })
     });
 }

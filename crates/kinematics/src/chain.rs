@@ -462,6 +462,39 @@ impl Chain {
         Ok(jacobian)
     }
 
+    /// [`Chain::jacobian`] without allocation: fills `frames` (as
+    /// [`Chain::forward_kinematics`] does) and `jacobian`, resizing either
+    /// only if it was made for a chain of another size.
+    ///
+    /// # Errors
+    /// As [`Chain::forward_kinematics`].
+    ///
+    /// # Example
+    /// ```
+    /// use fieldtree_kinematics::jaka_c5;
+    /// let chain = jaka_c5::chain();
+    /// let mut frames = chain.new_frames();
+    /// let mut jacobian = nalgebra::Matrix6xX::zeros(chain.dof());
+    /// let q = [0.3, 0.2, 0.5, -0.4, 0.8, 0.0];
+    /// chain.jacobian_into(&q, &mut frames, &mut jacobian)?;
+    /// assert_eq!(jacobian, chain.jacobian(&q)?);
+    /// # Ok::<(), fieldtree_kinematics::KinematicsError>(())
+    /// ```
+    pub fn jacobian_into(
+        &self,
+        q: &[f64],
+        frames: &mut ChainFrames,
+        jacobian: &mut Matrix6xX<f64>,
+    ) -> Result<(), KinematicsError> {
+        self.forward_kinematics(q, frames)?;
+        if jacobian.ncols() != self.joints.len() {
+            *jacobian = Matrix6xX::zeros(self.joints.len());
+        }
+        let tip = *frames.tip();
+        self.jacobian_from_frames(&frames.joints, &tip, jacobian);
+        Ok(())
+    }
+
     /// Fills `jacobian` (6 × dof) from joint frames and the tip pose.
     #[inline]
     pub(crate) fn jacobian_from_frames(
