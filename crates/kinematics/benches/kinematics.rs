@@ -260,8 +260,13 @@ fn uncontended_estimates() {
 criterion_group!(benches, forward, inverse);
 
 fn main() {
-    uncontended_estimates();
-    numerical_ik_distribution();
+    // `cargo test --all-targets` runs this binary without `--bench` to
+    // check that the benches work; the long custom timings are for
+    // `cargo bench` only.
+    if std::env::args().any(|arg| arg == "--bench") {
+        uncontended_estimates();
+        numerical_ik_distribution();
+    }
     benches();
     Criterion::default().configure_from_args().final_summary();
 }
