@@ -38,6 +38,12 @@ pub struct C5Solutions {
 }
 
 impl C5Solutions {
+    fn empty() -> C5Solutions {
+        C5Solutions {
+            solutions: [[0.0; 6]; 8],
+            len: 0,
+        }
+    }
     /// Number of solutions.
     pub fn len(&self) -> usize {
         self.len
@@ -275,11 +281,23 @@ impl C5Solver {
         target: &Isometry3<f64>,
         free: Option<&[f64; 6]>,
     ) -> Result<C5Solutions, AnalyticalIkError> {
+        let mut out = C5Solutions::empty();
+        self.for_each_branch(target, free, &mut |q| out.push_unique(q.map(wrap)))?;
+        Ok(out)
+    }
+
+    /// Hands every branch to `sink` as joint values, not yet wrapped into
+    /// any range, and returns how many there were (at least one). The three
+    /// public solvers differ only in what the sink does, so none of them
+    /// wraps, fits or de-duplicates twice.
+    fn for_each_branch(
+        &self,
+        target: &Isometry3<f64>,
+        free: Option<&[f64; 6]>,
+        sink: &mut impl FnMut([f64; 6]),
+    ) -> Result<usize, AnalyticalIkError> {
         Self::check_target(target)?;
-        let mut out = C5Solutions {
-            solutions: [[0.0; 6]; 8],
-            len: 0,
-        };
+        let mut branches = 0;
         let local = self.shoulder_from_base * target;
         let rotation = local.rotation.to_rotation_matrix();
         let r6 = rotation.matrix();
@@ -374,13 +392,12 @@ impl C5Solver {
                     let theta2 = towards_wrist - sign3 * elbow_angle;
                     let theta4 = sum234 - theta2 - theta3;
                     let thetas = [theta1, theta2, theta3, theta4, theta5, theta6];
-                    out.push_unique(std::array::from_fn(|i| {
-                        wrap(thetas[i] - self.theta_offsets[i])
-                    }));
+                    branches += 1;
+                    sink(std::array::from_fn(|i| thetas[i] - self.theta_offsets[i]));
                 }
             }
         }
-        if out.is_empty() {
+        if branches == 0 {
             let (reach, c3) = planar_failure.unwrap_or((f64::NAN, f64::NAN));
             return Err(AnalyticalIkError::Unreachable {
                 reason: format!(
@@ -389,7 +406,7 @@ impl C5Solver {
                 ),
             });
         }
-        Ok(out)
+        Ok(branches)
     }
 
     /// Every branch that reaches `target` within the joint limits (up to
@@ -404,20 +421,14 @@ impl C5Solver {
     /// # Performance
     /// No allocation; see `docs/performance.md` for the time per call.
     pub fn solve(&self, target: &Isometry3<f64>) -> Result<C5Solutions, AnalyticalIkError> {
-        let all = self.solve_ignoring_limits(target, None)?;
-        let mut within = C5Solutions {
-            solutions: [[0.0; 6]; 8],
-            len: 0,
-        };
-        for q in all.iter() {
-            if let Some(fitted) = self.fit_into_limits(q, None) {
+        let mut within = C5Solutions::empty();
+        let branches = self.for_each_branch(target, None, &mut |q| {
+            if let Some(fitted) = self.fit_into_limits(&q, None) {
                 within.push_unique(fitted);
             }
-        }
+        })?;
         if within.is_empty() {
-            return Err(AnalyticalIkError::OutsideLimits {
-                branches: all.len(),
-            });
+            return Err(AnalyticalIkError::OutsideLimits { branches });
         }
         Ok(within)
     }
@@ -443,10 +454,9 @@ impl C5Solver {
             }
             .into());
         }
-        let all = self.solve_ignoring_limits(target, Some(reference))?;
         let mut best: Option<(f64, [f64; 6])> = None;
-        for q in all.iter() {
-            if let Some(fitted) = self.fit_into_limits(q, Some(reference)) {
+        let branches = self.for_each_branch(target, Some(reference), &mut |q| {
+            if let Some(fitted) = self.fit_into_limits(&q, Some(reference)) {
                 let distance: f64 = fitted
                     .iter()
                     .zip(reference)
@@ -456,11 +466,9 @@ impl C5Solver {
                     best = Some((distance, fitted));
                 }
             }
-        }
+        })?;
         best.map(|(_, q)| q)
-            .ok_or(AnalyticalIkError::OutsideLimits {
-                branches: all.len(),
-            })
+            .ok_or(AnalyticalIkError::OutsideLimits { branches })
     }
 
     /// Moves each joint of `q` by whole turns into its limits: the
