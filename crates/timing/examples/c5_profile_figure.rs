@@ -1,6 +1,6 @@
 //! Writes docs/figures/timing_c5.svg: position, velocity and acceleration against time of
 //! the time-optimal trajectory along a blended 6-joint JAKA C5 path, with the assumed joint
-//! limits as dashed lines, and prints the metrics of both profiles on that path.
+//! limits as dashed lines, and prints the metrics of all three profiles on that path.
 //!
 //! Run: `cargo run -p fieldtree-timing --example c5_profile_figure`
 
@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 use fieldtree_timing::{
     BlendOptions, JointLimits, JointPath, TimeOptimalOptions, Trajectory, TrajectoryMetrics,
-    blend_corners, time_optimal, trajectory_metrics, trapezoidal,
+    blend_corners, s_curve, time_optimal, trajectory_metrics, trapezoidal,
 };
 use nalgebra::DVector;
 use plotters::prelude::*;
@@ -18,6 +18,8 @@ use plotters::prelude::*;
 /// Assumed C5 limits, as in robots/jaka_c5.urdf: 180°/s and 720°/s² on every joint.
 const VELOCITY_LIMIT: f64 = PI;
 const ACCELERATION_LIMIT: f64 = 4.0 * PI;
+/// Assumed jerk limit for the S-curve line (JAKA publishes none): full acceleration in 0.1 s.
+const JERK_LIMIT: f64 = 40.0 * PI;
 const DEVIATION: f64 = 0.1;
 
 /// A pick-and-place-like joint path inside every C5 joint range.
@@ -57,7 +59,9 @@ fn main() -> Result<(), Box<dyn Error>> {
     )?;
     let optimal = time_optimal(&blended, &limits, TimeOptimalOptions::default())?;
     let baseline = trapezoidal(&path, &limits)?;
+    let smooth = s_curve(&path, &limits, &DVector::from_element(6, JERK_LIMIT))?;
     print_metrics("trapezoidal", &trajectory_metrics(&baseline, 1e-3)?);
+    print_metrics("s-curve", &trajectory_metrics(&smooth, 1e-3)?);
     print_metrics(
         "time-optimal, 0.1 rad blends",
         &trajectory_metrics(&optimal, 1e-3)?,

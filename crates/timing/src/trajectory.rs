@@ -109,8 +109,12 @@ struct PieceKernel {
     offset: usize,
     /// Line length, or arc radius.
     scale: f64,
+    /// 1 / `scale`.
+    inv_scale: f64,
     /// Arc: swept angle; line: NaN, meaning "a line".
     angle: f64,
+    /// Arc: angle where the piece starts.
+    theta_start: f64,
     /// Arc: cos and sin of the angle where the piece starts.
     cos_start: f64,
     sin_start: f64,
@@ -159,17 +163,22 @@ impl Trajectory {
                         piece: *piece,
                         offset,
                         scale: *length,
+                        inv_scale: 1.0 / length,
                         angle: f64::NAN,
+                        theta_start: 0.0,
                         cos_start: 1.0,
                         sin_start: 0.0,
                     },
                     Segment::Arc { radius, angle, .. } => {
-                        let (sin_start, cos_start) = (piece.s_start / radius).sin_cos();
+                        let theta_start = piece.s_start / radius;
+                        let (sin_start, cos_start) = theta_start.sin_cos();
                         PieceKernel {
                             piece: *piece,
                             offset,
                             scale: *radius,
+                            inv_scale: 1.0 / radius,
                             angle: *angle,
+                            theta_start,
                             cos_start,
                             sin_start,
                         }
@@ -320,24 +329,28 @@ impl Trajectory {
         let vectors = &self.flat[kernel.offset..kernel.offset + 3 * n];
         let (first, rest) = vectors.split_at(n);
         let (second, third) = rest.split_at(n);
-        let q = state.position.as_mut_slice();
-        let dq = state.velocity.as_mut_slice();
-        let ddq = state.acceleration.as_mut_slice();
         let u = piece.path_acceleration + jerk * tau;
+        let outputs = state
+            .position
+            .as_mut_slice()
+            .iter_mut()
+            .zip(state.velocity.as_mut_slice())
+            .zip(state.acceleration.as_mut_slice());
+        let inputs = first.iter().zip(second).zip(third);
         if kernel.angle.is_nan() {
             // Line: first = start, second = end, third = direction. (1 − f)a + fb is exact at
             // both ends.
-            let f = (s / kernel.scale).clamp(0.0, 1.0);
+            let f = (s * kernel.inv_scale).clamp(0.0, 1.0);
             let g = 1.0 - f;
-            for j in 0..n {
-                q[j] = g * first[j] + f * second[j];
-                dq[j] = third[j] * speed;
-                ddq[j] = third[j] * u;
+            for (((q, dq), ddq), ((start, end), direction)) in outputs.zip(inputs) {
+                *q = g * start + f * end;
+                *dq = direction * speed;
+                *ddq = direction * u;
             }
         } else {
             // Arc: first = centre, second = x axis, third = y axis; θ = θ_start + δ.
             let r = kernel.scale;
-            let delta = (s / r).clamp(0.0, kernel.angle) - piece.s_start / r;
+            let delta = (s * kernel.inv_scale).clamp(0.0, kernel.angle) - kernel.theta_start;
             let (sin_delta, cos_delta) = if delta.abs() <= 1.0 {
                 sin_cos_small(delta)
             } else {
@@ -345,13 +358,13 @@ impl Trajectory {
             };
             let cos = kernel.cos_start * cos_delta - kernel.sin_start * sin_delta;
             let sin = kernel.sin_start * cos_delta + kernel.cos_start * sin_delta;
-            let centripetal = speed * speed / r;
-            for j in 0..n {
-                let radial = cos * second[j] + sin * third[j];
-                let tangent = cos * third[j] - sin * second[j];
-                q[j] = first[j] + r * radial;
-                dq[j] = tangent * speed;
-                ddq[j] = tangent * u - radial * centripetal;
+            let centripetal = speed * speed * kernel.inv_scale;
+            for (((q, dq), ddq), ((center, x_axis), y_axis)) in outputs.zip(inputs) {
+                let radial = cos * x_axis + sin * y_axis;
+                let tangent = cos * y_axis - sin * x_axis;
+                *q = center + r * radial;
+                *dq = tangent * speed;
+                *ddq = tangent * u - radial * centripetal;
             }
         }
         Ok(())
