@@ -316,6 +316,8 @@ impl NumericalIk {
                 best = Some((cost, error, self.q.clone()));
             }
         }
+        // `validate` guarantees at least one attempt, so `best` is set; the
+        // fallback only keeps an unwrap out of library code.
         let (_, error, best_joints) = best.unwrap_or((
             f64::INFINITY,
             TipError {
