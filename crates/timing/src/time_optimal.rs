@@ -23,16 +23,17 @@ use crate::trapezoidal::line_limits;
 /// Settings for [`time_optimal`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeOptimalOptions {
-    /// Largest angle (rad) a circular blend may sweep in one grid interval. Straight
-    /// segments need no grid: they are solved exactly in one step. Smaller values follow the
-    /// true optimum more closely on blends and cost proportionally more time.
+    /// Largest angle (rad) a circular blend may sweep in one grid interval; default 0.1.
+    /// Straight segments need no grid: they are solved exactly in one step. Smaller values
+    /// follow the true optimum more closely on blends and cost proportionally more time
+    /// (0.05 rad: about 0.2 % shorter durations, twice the cost; see docs/timing.md).
     pub arc_step_angle: f64,
 }
 
 impl Default for TimeOptimalOptions {
     fn default() -> Self {
         Self {
-            arc_step_angle: 0.05,
+            arc_step_angle: 0.1,
         }
     }
 }
