@@ -62,7 +62,7 @@ pub(crate) struct Piece {
 /// Internally a geometric path (lines and circular arcs) and, on each piece, a constant path
 /// jerk (zero except for the S-curve): s(t) = s₀ + ṡ₀τ + ½s̈₀τ² + ⅙s⃛τ³, q̇ = q'(s)ṡ,
 /// q̈ = q'(s)s̈ + q''(s)ṡ². Built by
-/// [`crate::time_optimal`] or [`crate::trapezoidal`].
+/// [`crate::time_optimal`], [`crate::trapezoidal`] or [`crate::s_curve`].
 ///
 /// Before time 0 the robot holds the start; from [`Trajectory::duration`] on it holds the
 /// end (velocity and acceleration zero).
@@ -85,7 +85,7 @@ pub struct Trajectory {
     end: DVector<f64>,
     segments: Vec<Segment>,
     pieces: Vec<Piece>,
-    /// Start time of each piece, for binary search.
+    /// Start time of each piece.
     piece_times: Vec<f64>,
     duration: f64,
     /// The segments' vectors, 3 × joint count each, contiguous: what sampling reads.
@@ -264,7 +264,9 @@ impl Trajectory {
     /// Writes the state at time `t` (seconds) into `state`, without allocating.
     ///
     /// # Performance
-    /// A binary search over the pieces and one segment evaluation (a `sin_cos` on arcs).
+    /// A time-bucket lookup (one load and a short forward scan) and one evaluation of the
+    /// piece's segment; on arcs a small-angle rotation from the piece's precomputed start
+    /// angle replaces `sin_cos`. No allocation.
     ///
     /// # Errors
     /// [`TimingError::InvalidParameter`] for a non-finite `t`, or a `state` whose vectors

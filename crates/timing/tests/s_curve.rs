@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{CHECK_PERIOD, c5_limits, c5_path, check_limits_and_ends};
+use common::{CHECK_PERIOD, c5_limits, c5_path, check_limits_and_ends, check_passes_waypoints};
 use fieldtree_timing::{JointLimits, JointPath, TimingError, s_curve, trapezoidal};
 use nalgebra::DVector;
 use proptest::prelude::*;
@@ -33,6 +33,8 @@ fn c5_path_respects_all_three_limits() {
     let trajectory = s_curve(&path, &limits, &jerk).unwrap();
     let samples = check_limits_and_ends(&trajectory, &limits, &path);
     check_jerk(&samples, &jerk);
+    // Stop-and-go: through every waypoint exactly (up to the 1 ms sampling).
+    check_passes_waypoints(&samples, &path, &limits, 0.0);
     assert!(trajectory.duration() >= trapezoidal(&path, &limits).unwrap().duration());
     // At rest with zero acceleration at every waypoint: the closest sample to each interior
     // waypoint is slow and barely accelerating.
@@ -146,6 +148,7 @@ proptest! {
         let trajectory = s_curve(&path, &limits, &jerk).unwrap();
         let samples = check_limits_and_ends(&trajectory, &limits, &path);
         check_jerk(&samples, &jerk);
+        check_passes_waypoints(&samples, &path, &limits, 0.0);
         let baseline = trapezoidal(&path, &limits).unwrap().duration();
         prop_assert!(trajectory.duration() >= baseline * (1.0 - 1e-12));
     }
