@@ -2,8 +2,8 @@
 //! paper's "irregular prisms" seen from above).
 
 use parry2d_f64::math::{Pose, Vector};
-use parry2d_f64::query::PointQuery;
-use parry2d_f64::shape::ConvexPolygon;
+use parry2d_f64::query;
+use parry2d_f64::shape::{ConvexPolygon, Segment};
 
 use crate::obstacle::ConvexObstacle;
 use crate::space::Bounds;
@@ -69,6 +69,11 @@ impl Polygon2 {
     pub fn vertices(&self) -> &[[f64; 2]] {
         &self.vertices
     }
+
+    /// The polygon as a parry shape, for queries fieldtree does not wrap.
+    pub fn shape(&self) -> &ConvexPolygon {
+        &self.shape
+    }
 }
 
 /// Shoelace area and centroid of a counter-clockwise polygon.
@@ -128,29 +133,48 @@ impl ConvexObstacle<2> for Polygon2 {
         true
     }
 
+    /// On the half-planes directly: the repulsive field asks this for every
+    /// sample near an obstacle, and parry's general projection costs several
+    /// times more (measured in benches/queries.rs).
+    #[inline]
     fn nearest_boundary_point(&self, p: &[f64; 2]) -> ([f64; 2], bool) {
-        let proj = self
-            .shape
-            .project_point(&Pose::IDENTITY, Vector::new(p[0], p[1]), false);
-        ([proj.point.x, proj.point.y], proj.is_inside)
+        let n = self.vertices.len();
+        let mut deepest = (f64::NEG_INFINITY, 0);
+        let mut best = (f64::INFINITY, *p);
+        for (i, (normal, c)) in self.half_planes.iter().enumerate() {
+            let excess = normal[0] * p[0] + normal[1] * p[1] - c;
+            if excess > deepest.0 {
+                deepest = (excess, i);
+            }
+            // Only edges the point is in front of can hold the nearest point
+            // of an outside point.
+            if excess > 0.0 {
+                let (a, b) = (&self.vertices[i], &self.vertices[(i + 1) % n]);
+                let q = vector::closest_on_segment(p, a, b);
+                let d2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+                if d2 < best.0 {
+                    best = (d2, q);
+                }
+            }
+        }
+        if deepest.0 <= 0.0 {
+            // Inside: the nearest boundary point is on the least-violated edge.
+            let (excess, i) = deepest;
+            let normal = self.half_planes[i].0;
+            ([p[0] - excess * normal[0], p[1] - excess * normal[1]], true)
+        } else {
+            (best.1, false)
+        }
     }
 
     fn segment_distance(&self, a: &[f64; 2], b: &[f64; 2]) -> f64 {
-        if self.intersects_segment(a, b) {
-            return 0.0;
+        let segment = Segment::new(Vector::new(a[0], a[1]), Vector::new(b[0], b[1]));
+        match query::distance(&Pose::IDENTITY, &self.shape, &Pose::IDENTITY, &segment) {
+            Ok(d) => d.distance.max(0.0),
+            // Polygon against segment is in parry's default dispatcher; answer
+            // conservatively rather than panic should that ever change.
+            Err(_) => 0.0,
         }
-        // Two disjoint convex sets in the plane: the closest pair has a vertex
-        // of one of them, so vertex-to-segment distances cover every case.
-        let n = self.vertices.len();
-        let mut best = f64::INFINITY;
-        for i in 0..n {
-            let (p, q) = (&self.vertices[i], &self.vertices[(i + 1) % n]);
-            best = best
-                .min(vector::point_segment_distance(p, a, b))
-                .min(vector::point_segment_distance(a, p, q))
-                .min(vector::point_segment_distance(b, p, q));
-        }
-        best
     }
 
     fn centre(&self) -> &[f64; 2] {

@@ -57,8 +57,9 @@ pub fn is_finite<const N: usize>(a: &[f64; N]) -> bool {
     a.iter().all(|x| x.is_finite())
 }
 
-/// Distance from point `p` to the closed segment `[a, b]`.
-pub fn point_segment_distance<const N: usize>(p: &[f64; N], a: &[f64; N], b: &[f64; N]) -> f64 {
+/// The point of the closed segment `[a, b]` nearest to `p`.
+#[inline]
+pub fn closest_on_segment<const N: usize>(p: &[f64; N], a: &[f64; N], b: &[f64; N]) -> [f64; N] {
     let ab = sub(b, a);
     let len2 = dot(&ab, &ab);
     let t = if len2 > 0.0 {
@@ -66,5 +67,11 @@ pub fn point_segment_distance<const N: usize>(p: &[f64; N], a: &[f64; N], b: &[f
     } else {
         0.0
     };
-    distance(p, &lerp(a, b, t))
+    lerp(a, b, t)
+}
+
+/// Distance from point `p` to the closed segment `[a, b]`.
+#[inline]
+pub fn point_segment_distance<const N: usize>(p: &[f64; N], a: &[f64; N], b: &[f64; N]) -> f64 {
+    distance(p, &closest_on_segment(p, a, b))
 }

@@ -298,3 +298,24 @@ fn either_winding_order_builds_the_same_polygon() {
     assert_eq!(a.obstacles()[0].vertices(), b.obstacles()[0].vertices());
     assert_eq!(b.obstacle_names(), ["tri"]);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    /// The hand-written half-plane projection against parry's.
+    #[test]
+    fn nearest_boundary_point_matches_parry(x in -10.0..110.0f64, y in -10.0..110.0f64) {
+        use fieldtree_collision::ConvexObstacle;
+        use parry2d_f64::math::{Pose, Vector};
+        use parry2d_f64::query::PointQuery;
+        let w = triangle_and_rotated_square();
+        for o in w.obstacles() {
+            let (ours, inside) = o.nearest_boundary_point(&[x, y]);
+            let theirs = o.shape().project_point(&Pose::IDENTITY, Vector::new(x, y), false);
+            prop_assert_eq!(inside, theirs.is_inside);
+            let d_ours = ((ours[0] - x).powi(2) + (ours[1] - y).powi(2)).sqrt();
+            let d_theirs = ((theirs.point.x - x).powi(2) + (theirs.point.y - y).powi(2)).sqrt();
+            prop_assert!((d_ours - d_theirs).abs() < 1e-9, "{} vs {}", d_ours, d_theirs);
+        }
+    }
+}

@@ -33,4 +33,7 @@ pub use fieldtree_timing as timing;
 
 pub mod scenario;
 
-pub use scenario::{Algorithm, PathMetrics, RunRecord, Scenario, ScenarioError, ScenarioFile};
+pub use scenario::{
+    Algorithm, Claim, Metric, PaperRow, PaperSpec, PathMetrics, RunRecord, Scenario, ScenarioError,
+    ScenarioFile,
+};

@@ -155,6 +155,157 @@ pub struct MetricsSpec {
     pub inflection_min_turn_deg: f64,
 }
 
+/// A measured quantity a report can compare.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// [`PathMetrics::length`].
+    PathLength,
+    /// [`RunRecord::seconds`].
+    RunningTime,
+    /// [`RunRecord::iterations`].
+    Iterations,
+    /// [`PathMetrics::inflection_points`].
+    InflectionPoints,
+    /// [`PathMetrics::curvature_variation`].
+    CurvatureVariation,
+    /// [`PathMetrics::min_clearance`].
+    MinClearance,
+    /// [`PathMetrics::redundant_node_ratio`].
+    RedundantNodeRatio,
+}
+
+impl Metric {
+    /// Every metric, in report order.
+    pub const ALL: [Metric; 7] = [
+        Metric::PathLength,
+        Metric::RunningTime,
+        Metric::Iterations,
+        Metric::InflectionPoints,
+        Metric::CurvatureVariation,
+        Metric::MinClearance,
+        Metric::RedundantNodeRatio,
+    ];
+
+    /// Column name in data files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::PathLength => "path_length",
+            Self::RunningTime => "running_time_s",
+            Self::Iterations => "iterations",
+            Self::InflectionPoints => "inflection_points",
+            Self::CurvatureVariation => "curvature_variation",
+            Self::MinClearance => "min_clearance",
+            Self::RedundantNodeRatio => "redundant_node_ratio",
+        }
+    }
+
+    /// Human label for reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::PathLength => "path length",
+            Self::RunningTime => "running time",
+            Self::Iterations => "iterations",
+            Self::InflectionPoints => "inflection points",
+            Self::CurvatureVariation => "curvature variation coefficient",
+            Self::MinClearance => "minimum clearance",
+            Self::RedundantNodeRatio => "redundant-node ratio",
+        }
+    }
+
+    /// This metric of a successful run; `None` for a failed run or a path
+    /// without corners (curvature variation).
+    pub fn of(self, run: &RunRecord) -> Option<f64> {
+        let m = run.metrics.as_ref()?;
+        Some(match self {
+            Self::PathLength => m.length,
+            Self::RunningTime => run.seconds,
+            Self::Iterations => run.iterations as f64,
+            Self::InflectionPoints => m.inflection_points as f64,
+            Self::CurvatureVariation => m.curvature_variation?,
+            Self::MinClearance => m.min_clearance,
+            Self::RedundantNodeRatio => m.redundant_node_ratio,
+        })
+    }
+}
+
+/// One row of the paper's results table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperRow {
+    /// Which algorithm.
+    pub algorithm: Algorithm,
+    /// "Average path length (pixel)".
+    pub path_length: f64,
+    /// "Average running time (s)".
+    pub running_time_s: f64,
+    /// "Average number of iterations".
+    pub iterations: f64,
+}
+
+/// A claim of the paper's text, and how to test it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Claim {
+    /// `algorithm`'s mean `metric` differs from `baseline`'s by `percent` %.
+    Relative {
+        /// The claim as the paper words it.
+        text: String,
+        /// What is compared.
+        metric: Metric,
+        /// The algorithm the claim is about.
+        algorithm: Algorithm,
+        /// What it is compared with.
+        baseline: Algorithm,
+        /// Claimed change, percent (negative: smaller).
+        percent: f64,
+    },
+    /// `algorithm` succeeds in `percent` % of the paper's `runs` runs.
+    SuccessRate {
+        /// The claim as the paper words it.
+        text: String,
+        /// The algorithm.
+        algorithm: Algorithm,
+        /// Claimed success rate, percent.
+        percent: f64,
+        /// How many runs the paper's figure rests on.
+        runs: usize,
+    },
+    /// A typical value of `metric` for `algorithm`.
+    Value {
+        /// The claim as the paper words it.
+        text: String,
+        /// What is measured.
+        metric: Metric,
+        /// The algorithm.
+        algorithm: Algorithm,
+        /// The paper's value, in the metric's unit (pixels for lengths).
+        value: f64,
+    },
+    /// A claim that cannot be measured on our set-up, with the reason.
+    NotComparable {
+        /// The claim as the paper words it.
+        text: String,
+        /// Why it cannot be compared.
+        reason: String,
+    },
+}
+
+/// `[paper]`: what the paper reports for this scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperSpec {
+    /// The table the rows come from (`Table 2`).
+    pub table: String,
+    /// How many repetitions the paper's averages rest on.
+    pub repetitions: usize,
+    /// The table's rows.
+    pub rows: Vec<PaperRow>,
+    /// The claims of the text.
+    #[serde(default)]
+    pub claims: Vec<Claim>,
+}
+
 /// A scenario file exactly as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -175,6 +326,9 @@ pub struct ScenarioFile {
     pub apf: ApfSpec,
     /// `[metrics]`.
     pub metrics: MetricsSpec,
+    /// `[paper]`: the published numbers to compare with, if any.
+    #[serde(default)]
+    pub paper: Option<PaperSpec>,
 }
 
 /// A scenario file that cannot be used: which file, which field, what value.
@@ -464,6 +618,12 @@ impl Scenario {
             apf,
             rrt_apf,
         })
+    }
+
+    /// A copy running `runs` seeds instead of the file's count.
+    pub fn with_runs(mut self, runs: usize) -> Self {
+        self.spec.scenario.runs = runs.max(1);
+        self
     }
 
     /// The scenario's name.

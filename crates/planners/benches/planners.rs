@@ -1,0 +1,156 @@
+//! Speed of the hot paths on the paper's maps.
+//!
+//! `cargo bench -p fieldtree-planners --bench planners`
+//!
+//! Each group carries its own baseline measured in the same run (plain RRT
+//! beside RRT+APF, a linear scan beside the k-d tree, a sampled segment check
+//! beside the exact one), so figures are read as ratios on a noisy machine.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fieldtree_collision::{
+    RepulsionSource, RepulsiveField, StateSpace, ValidityChecker, World2, WorldSpec2, vector,
+};
+use fieldtree_planners::{
+    Budget, NearestIndex, Planner, Problem, Rrt, RrtApf, RrtApfParams, RrtParams,
+};
+use fieldtree_sampling::BiasKind;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The `[world]` table of a scenario file, read without the facade crate
+/// (which depends on this one).
+fn world(name: &str) -> World2 {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../configs/{name}.toml"));
+    let doc: toml::Table = std::fs::read_to_string(path).unwrap().parse().unwrap();
+    let spec: WorldSpec2 = doc["world"].clone().try_into().unwrap();
+    spec.build().unwrap()
+}
+
+/// Table 1 at 100 px per paper unit, as configs/env_a.toml sets it.
+fn paper_rrt_apf() -> RrtApf {
+    RrtApf::new(RrtApfParams {
+        step: 50.0,
+        goal_sample_rate: 0.15,
+        goal_region: 60.0,
+        bias: BiasKind::NormalizedStep,
+        k_att: 2.0,
+        repulsion: RepulsiveField {
+            source: RepulsionSource::Surface,
+            gain: 1.5,
+            influence: 120.0,
+            unit: 100.0,
+        },
+        too_close: 25.0,
+        max_push: 50.0,
+        reselect_attempts: 2,
+    })
+    .unwrap()
+}
+
+fn planners(c: &mut Criterion) {
+    let mut g = c.benchmark_group("plan_env_a");
+    let env_a = world("env_a");
+    let problem = Problem::new(&env_a, [50.0, 50.0], [950.0, 950.0]);
+    let budget = Budget::iterations(6000);
+    let rrt_apf = paper_rrt_apf();
+    let rrt = Rrt::new(RrtParams {
+        step: 50.0,
+        goal_sample_rate: 0.15,
+        goal_region: 60.0,
+    })
+    .unwrap();
+    // A new seed each iteration: the median is over the seed distribution.
+    let mut seed = 0u64;
+    g.bench_function("rrt_apf", |b| {
+        b.iter(|| {
+            seed += 1;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            black_box(rrt_apf.solve(&problem, &mut rng, &budget).ok())
+        })
+    });
+    let mut seed = 0u64;
+    g.bench_function("rrt_baseline", |b| {
+        b.iter(|| {
+            seed += 1;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            black_box(rrt.solve(&problem, &mut rng, &budget).ok())
+        })
+    });
+    g.finish();
+}
+
+fn nearest(c: &mut Criterion) {
+    let mut g = c.benchmark_group("nearest_10k");
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let points: Vec<[f64; 2]> = (0..10_000)
+        .map(|_| [rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)])
+        .collect();
+    let mut index = NearestIndex::default();
+    for (i, p) in points.iter().enumerate() {
+        index.insert(p, i).unwrap();
+    }
+    let queries: Vec<[f64; 2]> = (0..1024)
+        .map(|_| [rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)])
+        .collect();
+    let mut k = 0;
+    g.bench_function("kd_tree", |b| {
+        b.iter(|| {
+            k = (k + 1) & 1023;
+            black_box(index.nearest(&queries[k]))
+        })
+    });
+    g.bench_function("linear_scan_baseline", |b| {
+        b.iter(|| {
+            k = (k + 1) & 1023;
+            let q = &queries[k];
+            black_box(
+                points
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| (i, vector::distance(p, q)))
+                    .min_by(|a, b| a.1.total_cmp(&b.1)),
+            )
+        })
+    });
+    g.finish();
+}
+
+fn segments(c: &mut Criterion) {
+    let mut g = c.benchmark_group("segment_env_b");
+    let env_b = world("env_b");
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    // Edges as a planner makes them: 50 px long, anywhere in the map.
+    let segs: Vec<([f64; 2], [f64; 2])> = (0..1024)
+        .map(|_| {
+            let a = [rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)];
+            let t: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+            let b = env_b
+                .bounds()
+                .clamp(&[a[0] + 50.0 * t.cos(), a[1] + 50.0 * t.sin()]);
+            (a, b)
+        })
+        .collect();
+    let mut k = 0;
+    g.bench_function("exact", |b| {
+        b.iter(|| {
+            k = (k + 1) & 1023;
+            let (p, q) = &segs[k];
+            black_box(env_b.segment_valid(p, q))
+        })
+    });
+    g.bench_function("sampled_1px_baseline", |b| {
+        b.iter(|| {
+            k = (k + 1) & 1023;
+            let (p, q) = &segs[k];
+            let n = vector::distance(p, q).ceil() as usize;
+            black_box((0..=n).all(|i| env_b.point_valid(&vector::lerp(p, q, i as f64 / n as f64))))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, planners, nearest, segments);
+criterion_main!(benches);
