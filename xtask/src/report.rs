@@ -1,0 +1,509 @@
+//! The reproduction report (Markdown), the raw data (CSV) and a console summary.
+//!
+//! Every line of the report that carries a measured time ends with
+//! `<!-- timing -->`, and the CSV's timing column is its last one: those are
+//! the only parts that may differ between two runs of the same seeds.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use fieldtree::planners::PlanError;
+use fieldtree::{Algorithm, Claim, Metric, RunRecord};
+
+use crate::figures;
+use crate::reproduce::ScenarioResults;
+use crate::stats::{Summary, welch_t, wilson_interval};
+
+/// Marks a report line that holds a measured time.
+pub const TIMING: &str = "<!-- timing -->";
+
+fn outcome_name(run: &RunRecord) -> &'static str {
+    match &run.outcome {
+        Ok(_) => "ok",
+        Err(PlanError::LocalMinimum { .. }) => "local_minimum",
+        Err(PlanError::Oscillation { .. }) => "oscillation",
+        Err(PlanError::StepCollides { .. }) => "step_collides",
+        Err(PlanError::IterationsExhausted { .. }) => "iterations_exhausted",
+        Err(PlanError::TimeExhausted { .. }) => "time_exhausted",
+        Err(_) => "invalid_input",
+    }
+}
+
+fn summary(r: &ScenarioResults, alg: Algorithm, metric: Metric) -> Option<Summary> {
+    let values: Vec<f64> = r.of(alg).filter_map(|run| metric.of(run)).collect();
+    Summary::of(&values)
+}
+
+fn successes(r: &ScenarioResults, alg: Algorithm) -> (usize, usize) {
+    let total = r.of(alg).count();
+    let ok = r.of(alg).filter(|run| run.outcome.is_ok()).count();
+    (ok, total)
+}
+
+/// Decimal places a metric is shown with.
+fn decimals(metric: Metric) -> usize {
+    match metric {
+        Metric::PathLength | Metric::Iterations => 0,
+        Metric::InflectionPoints | Metric::MinClearance => 1,
+        Metric::CurvatureVariation | Metric::RedundantNodeRatio => 3,
+        Metric::RunningTime => 6,
+    }
+}
+
+fn show(s: Option<Summary>, metric: Metric) -> String {
+    match s {
+        None => "—".into(),
+        Some(s) if metric == Metric::RunningTime => format!(
+            "{:.3} ± {:.3} ms (median {:.3})",
+            s.mean * 1e3,
+            s.sd * 1e3,
+            s.median * 1e3
+        ),
+        Some(s) => {
+            let d = decimals(metric);
+            format!("{:.d$} ± {:.d$} (median {:.d$})", s.mean, s.sd, s.median)
+        }
+    }
+}
+
+/// The raw per-run data, one row per run, timing last.
+pub fn csv(results: &[ScenarioResults]) -> String {
+    let mut out = String::from(
+        "scenario,algorithm,seed,success,outcome,path_length,iterations,inflection_points,\
+         curvature_variation,min_clearance,redundant_node_ratio,tree_size,path_nodes,\
+         collision_checks,reselections,running_time_s\n",
+    );
+    for r in results {
+        for run in &r.runs {
+            let m = run.metrics.as_ref();
+            let opt = |v: Option<String>| v.unwrap_or_default();
+            let stats = match &run.outcome {
+                Ok(s) => Some(s.stats),
+                Err(e) => e.stats().copied(),
+            };
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.9}",
+                r.scenario.name(),
+                run.algorithm.name(),
+                run.seed,
+                run.outcome.is_ok(),
+                outcome_name(run),
+                opt(m.map(|m| format!("{:.6}", m.length))),
+                run.iterations,
+                opt(m.map(|m| m.inflection_points.to_string())),
+                opt(m
+                    .and_then(|m| m.curvature_variation)
+                    .map(|c| format!("{c:.6}"))),
+                opt(m.map(|m| format!("{:.6}", m.min_clearance))),
+                opt(m.map(|m| format!("{:.6}", m.redundant_node_ratio))),
+                opt(m.map(|m| m.tree_size.to_string())),
+                opt(run.outcome.as_ref().ok().map(|s| s.path.len().to_string())),
+                opt(stats.map(|s| s.collision_checks.to_string())),
+                opt(stats.map(|s| s.reselections.to_string())),
+                run.seconds,
+            );
+        }
+    }
+    out
+}
+
+/// A few lines per scenario for the terminal.
+pub fn console_summary(r: &ScenarioResults) -> String {
+    let mut out = format!("{}:", r.scenario.name());
+    for &alg in &r.scenario.spec.scenario.algorithms {
+        let (ok, n) = successes(r, alg);
+        let len =
+            summary(r, alg, Metric::PathLength).map_or("—".into(), |s| format!("{:.0}", s.mean));
+        let _ = write!(
+            out,
+            "\n  {:8} success {ok}/{n}, mean path length {len}",
+            alg.name()
+        );
+    }
+    out
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_owned())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!(
+        "{cpu}, {cores} logical cores, {} {}",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
+}
+
+/// A verdict and the measured value behind it.
+struct Judged {
+    ours: String,
+    verdict: String,
+    timing: bool,
+}
+
+fn judge(r: &ScenarioResults, claim: &Claim) -> Judged {
+    match claim {
+        Claim::Relative {
+            metric,
+            algorithm,
+            baseline,
+            percent,
+            ..
+        } => {
+            let timing = *metric == Metric::RunningTime;
+            let (Some(a), Some(b)) = (
+                summary(r, *algorithm, *metric),
+                summary(r, *baseline, *metric),
+            ) else {
+                let missing = if summary(r, *algorithm, *metric).is_none() {
+                    algorithm
+                } else {
+                    baseline
+                };
+                return Judged {
+                    ours: "—".into(),
+                    verdict: format!("not comparable: {} never succeeded", missing.paper_name()),
+                    timing,
+                };
+            };
+            let change = (a.mean - b.mean) / b.mean * 100.0;
+            let ours = format!("{change:+.1} %");
+            let Some(t) = welch_t(&a, &b) else {
+                return Judged {
+                    ours,
+                    verdict: "not comparable: fewer than two successful runs".into(),
+                    timing,
+                };
+            };
+            let significant = t.abs() > 2.0;
+            let same_direction = change.signum() == percent.signum();
+            let verdict = if !significant {
+                format!("does not hold: no significant difference (Welch t = {t:.1})")
+            } else if !same_direction {
+                "does not hold: the difference goes the other way".to_owned()
+            } else if change.abs() >= 0.5 * percent.abs()
+                && change.abs() <= 2.0 * percent.abs() + 5.0
+            {
+                "holds".to_owned()
+            } else {
+                "direction holds, size does not".to_owned()
+            };
+            Judged {
+                ours,
+                verdict,
+                timing,
+            }
+        }
+        Claim::SuccessRate {
+            algorithm,
+            percent,
+            runs,
+            ..
+        } => {
+            let (ok, n) = successes(r, *algorithm);
+            let rate = ok as f64 / n.max(1) as f64;
+            let k = (percent / 100.0 * *runs as f64).round() as usize;
+            let (lo, hi) = wilson_interval(k, *runs);
+            let inside = rate >= lo - 1e-12 && rate <= hi + 1e-12;
+            Judged {
+                ours: format!("{:.0} % ({ok}/{n})", rate * 100.0),
+                verdict: if inside {
+                    format!(
+                        "holds: inside the 95 % interval of {k}/{runs} ({:.0}–{:.0} %)",
+                        lo * 100.0,
+                        hi * 100.0
+                    )
+                } else {
+                    format!(
+                        "does not hold: outside the 95 % interval of {k}/{runs} ({:.0}–{:.0} %)",
+                        lo * 100.0,
+                        hi * 100.0
+                    )
+                },
+                timing: false,
+            }
+        }
+        Claim::Value {
+            metric,
+            algorithm,
+            value,
+            ..
+        } => {
+            let timing = *metric == Metric::RunningTime;
+            match summary(r, *algorithm, *metric) {
+                None => Judged {
+                    ours: "—".into(),
+                    verdict: format!("not comparable: {} never succeeded", algorithm.paper_name()),
+                    timing,
+                },
+                Some(s) => {
+                    let d = decimals(*metric);
+                    let inside = *value >= s.p05 && *value <= s.p95;
+                    Judged {
+                        ours: format!(
+                            "median {:.d$} (5–95 %: {:.d$}–{:.d$})",
+                            s.median, s.p05, s.p95
+                        ),
+                        verdict: if inside {
+                            "holds: within our 5–95 % range".into()
+                        } else {
+                            "does not hold: outside our 5–95 % range".into()
+                        },
+                        timing,
+                    }
+                }
+            }
+        }
+        Claim::NotComparable { reason, .. } => Judged {
+            ours: "—".into(),
+            verdict: format!("not comparable: {reason}"),
+            timing: false,
+        },
+    }
+}
+
+fn claim_text(claim: &Claim) -> (&str, String) {
+    match claim {
+        Claim::Relative { text, percent, .. } => (text, format!("{percent:+.1} %")),
+        Claim::SuccessRate {
+            text,
+            percent,
+            runs,
+            ..
+        } => (text, format!("{percent:.0} % of {runs}")),
+        Claim::Value { text, value, .. } => (text, format!("{value}")),
+        Claim::NotComparable { text, .. } => (text, "—".into()),
+    }
+}
+
+fn scenario_section(out: &mut String, r: &ScenarioResults) {
+    let spec = &r.scenario.spec;
+    let meta = &spec.scenario;
+    let unit = &spec.units.length;
+    let algorithms = &meta.algorithms;
+    let _ = writeln!(out, "## {}: {}\n", meta.name, meta.title);
+    let _ = writeln!(
+        out,
+        "Reproduces {}. Scenario: `{}`; {} runs per algorithm, seeds {}–{}; MAX_ITER {}.\n",
+        if meta.reproduces.is_empty() {
+            "nothing named".to_owned()
+        } else {
+            meta.reproduces.join(", ")
+        },
+        r.scenario.file.display(),
+        meta.runs,
+        meta.first_seed,
+        meta.first_seed + meta.runs as u64 - 1,
+        spec.parameters.max_iter,
+    );
+
+    if let Some(paper) = &spec.paper {
+        let _ = writeln!(
+            out,
+            "### {} beside ours\n\nThe paper's averages rest on {} runs; ours on the successful runs among {}.\n",
+            paper.table, paper.repetitions, meta.runs
+        );
+        let _ = writeln!(
+            out,
+            "| Algorithm | Paper: path length ({unit}) | Ours: path length ({unit}) | Paper: iterations | Ours: iterations | Ours: success |\n|---|---|---|---|---|---|"
+        );
+        for row in &paper.rows {
+            let (ok, n) = successes(r, row.algorithm);
+            let _ = writeln!(
+                out,
+                "| {} | {:.0} | {} | {:.0} | {} | {:.0} % ({ok}/{n}) |",
+                row.algorithm.paper_name(),
+                row.path_length,
+                show(
+                    summary(r, row.algorithm, Metric::PathLength),
+                    Metric::PathLength
+                ),
+                row.iterations,
+                show(
+                    summary(r, row.algorithm, Metric::Iterations),
+                    Metric::Iterations
+                ),
+                ok as f64 / n.max(1) as f64 * 100.0,
+            );
+        }
+        let reference = paper.rows.first().map(|row| row.algorithm);
+        if let Some(reference) = reference {
+            let paper_ref = paper.rows[0].running_time_s;
+            let ours_ref = summary(r, reference, Metric::RunningTime);
+            let _ = writeln!(
+                out,
+                "\nRunning time, compared as a ratio to {} within each source (the paper's Python seconds and ours are not comparable):\n",
+                reference.paper_name()
+            );
+            let _ = writeln!(
+                out,
+                "| Algorithm | Paper: time (s) | Paper: ratio to {0} | Ours: time | Ours: ratio to {0} |\n|---|---|---|---|---|",
+                reference.paper_name()
+            );
+            for row in &paper.rows {
+                let ours = summary(r, row.algorithm, Metric::RunningTime);
+                let ratio = match (ours, ours_ref) {
+                    (Some(a), Some(b)) => format!("{:.2}", a.mean / b.mean),
+                    _ => "—".into(),
+                };
+                let _ = writeln!(
+                    out,
+                    "| {} | {:.4} | {:.2} | {} | {ratio} | {TIMING}",
+                    row.algorithm.paper_name(),
+                    row.running_time_s,
+                    row.running_time_s / paper_ref,
+                    show(ours, Metric::RunningTime),
+                );
+            }
+        }
+        out.push('\n');
+    }
+
+    let _ = writeln!(
+        out,
+        "### Every metric, ours\n\nMean ± standard deviation (median) over successful runs; lengths in {unit}.\n"
+    );
+    let mut header = String::from("| Algorithm | Success |");
+    let mut rule = String::from("|---|---|");
+    let shown: Vec<Metric> = Metric::ALL
+        .iter()
+        .copied()
+        .filter(|m| *m != Metric::RunningTime)
+        .collect();
+    for m in &shown {
+        let _ = write!(header, " {} |", m.label());
+        rule.push_str("---|");
+    }
+    let _ = writeln!(out, "{header}\n{rule}");
+    for &alg in algorithms {
+        let (ok, n) = successes(r, alg);
+        let mut line = format!(
+            "| {} | {:.0} % ({ok}/{n}) |",
+            alg.paper_name(),
+            ok as f64 / n.max(1) as f64 * 100.0
+        );
+        for &m in &shown {
+            let _ = write!(line, " {} |", show(summary(r, alg, m), m));
+        }
+        let _ = writeln!(out, "{line}");
+    }
+    let _ = writeln!(
+        out,
+        "\n| Algorithm | Running time, mean ± sd (median) |\n|---|---|"
+    );
+    for &alg in algorithms {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {TIMING}",
+            alg.paper_name(),
+            show(summary(r, alg, Metric::RunningTime), Metric::RunningTime)
+        );
+    }
+    let mut failures: BTreeMap<(usize, &str), usize> = BTreeMap::new();
+    for run in r.runs.iter().filter(|run| run.outcome.is_err()) {
+        let order = algorithms
+            .iter()
+            .position(|a| *a == run.algorithm)
+            .unwrap_or(0);
+        *failures.entry((order, outcome_name(run))).or_default() += 1;
+    }
+    if !failures.is_empty() {
+        let list: Vec<String> = failures
+            .iter()
+            .map(|((order, kind), count)| {
+                format!("{} {kind} × {count}", algorithms[*order].paper_name())
+            })
+            .collect();
+        let _ = writeln!(out, "\nFailures: {}.", list.join("; "));
+    }
+    out.push('\n');
+
+    if let Some(paper) = &spec.paper
+        && !paper.claims.is_empty()
+    {
+        let _ = writeln!(
+            out,
+            "### The paper's claims\n\n| Claim | Paper | Ours | Verdict |\n|---|---|---|---|"
+        );
+        for claim in &paper.claims {
+            let (text, theirs) = claim_text(claim);
+            let j = judge(r, claim);
+            let mark = if j.timing {
+                format!(" {TIMING}")
+            } else {
+                String::new()
+            };
+            let _ = writeln!(
+                out,
+                "| {text} | {theirs} | {} | {} |{mark}",
+                j.ours, j.verdict
+            );
+        }
+        out.push('\n');
+    }
+
+    let _ = writeln!(out, "### Figures\n");
+    let name = r.scenario.name();
+    let _ = writeln!(
+        out,
+        "![{}](figures/{})\n",
+        meta.title,
+        figures::environment_file(name)
+    );
+    for &alg in algorithms {
+        let _ = writeln!(
+            out,
+            "![{} in {name}](figures/{})\n",
+            alg.paper_name(),
+            figures::algorithm_file(name, alg)
+        );
+    }
+}
+
+/// The whole report.
+pub fn markdown(results: &[ScenarioResults], runs_override: Option<usize>) -> String {
+    let mut out = String::from("# Reproduction of the paper's 2-D experiments\n\n");
+    out.push_str(
+        "Written by `cargo xtask reproduce` from the scenario files in `configs/`; \
+         do not edit by hand. Raw per-run data: [`data/runs.csv`](data/runs.csv).\n\n",
+    );
+    let _ = writeln!(out, "- Machine: {} {TIMING}", machine());
+    if let Some(n) = runs_override {
+        let _ = writeln!(
+            out,
+            "- Runs per algorithm overridden on the command line: {n}."
+        );
+    }
+    out.push_str(
+        "- Each run seeds `ChaCha8Rng::seed_from_u64(seed)`; the same seeds give the same paths, \
+         metrics and this report, apart from lines marked as timing.\n\
+         - Path metrics are over successful runs, success rates over all runs. Times are wall-clock \
+         seconds inside the planner, measured while every core runs planners (rayon), with the \
+         algorithms interleaved seed by seed; they are judged only as ratios between algorithms of \
+         the same run, never against the paper's Python seconds.\n\
+         - Paper units are converted at `units.field_unit` world units each (docs/decisions.md).\n\n",
+    );
+    out.push_str(
+        "How a verdict is reached:\n\n\
+         - *Relative claims* (\"x % shorter than\"): our change of the mean, with Welch's t over \
+         our runs. It holds when the difference is significant (|t| > 2), in the paper's direction, \
+         and between half and twice the paper's size (+5 points); \"direction holds, size does not\" \
+         when only the direction matches; otherwise it does not hold.\n\
+         - *Success rates*: ours against the 95 % Wilson interval of the paper's own count \
+         (3 of 5 is anything from 23 % to 88 %).\n\
+         - *Single values* (\"12 inflection points\"): whether the paper's value lies within the \
+         5–95 % range of ours.\n\n",
+    );
+    for r in results {
+        scenario_section(&mut out, r);
+    }
+    out
+}

@@ -1,0 +1,170 @@
+//! `cargo xtask reproduce` end to end: determinism, the committed report
+//! being current, and bad scenarios.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const TIMING: &str = "<!-- timing -->";
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("fieldtree-xtask-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn reproduce(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .arg("reproduce")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The report without its timing lines.
+fn report_without_timing(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.ends_with(TIMING))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The CSV without its last (timing) column.
+fn csv_without_timing(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.ends_with(",running_time_s"),
+        "timing is no longer the last column: {header}"
+    );
+    text.lines()
+        .map(|l| l.rsplit_once(',').unwrap().0)
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn the_same_seeds_give_the_same_report_and_data() {
+    let (a, b) = (scratch("a"), scratch("b"));
+    for dir in [&a, &b] {
+        let out = reproduce(&["--quick", "--out", dir.to_str().unwrap()]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    assert_eq!(
+        report_without_timing(&a.join("reproduction.md")),
+        report_without_timing(&b.join("reproduction.md"))
+    );
+    assert_eq!(
+        csv_without_timing(&a.join("data/runs.csv")),
+        csv_without_timing(&b.join("data/runs.csv"))
+    );
+    for svg in [
+        "env_a_environment.svg",
+        "env_a_rrt_apf.svg",
+        "env_b_rrt.svg",
+    ] {
+        assert_eq!(
+            std::fs::read(a.join("figures").join(svg)).unwrap(),
+            std::fs::read(b.join("figures").join(svg)).unwrap(),
+            "{svg}"
+        );
+    }
+    let csv = std::fs::read_to_string(a.join("data/runs.csv")).unwrap();
+    // 5 quick runs x 3 algorithms x 2 scenarios, plus the header.
+    assert_eq!(csv.lines().count(), 31);
+    for dir in [a, b] {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
+#[test]
+fn the_committed_report_is_what_the_command_writes() {
+    let dir = scratch("full");
+    let out = reproduce(&["--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let committed = repo().join("docs");
+    assert_eq!(
+        report_without_timing(&committed.join("reproduction.md")),
+        report_without_timing(&dir.join("reproduction.md")),
+        "docs/reproduction.md is stale: run `cargo xtask reproduce` and commit"
+    );
+    assert_eq!(
+        csv_without_timing(&committed.join("data/runs.csv")),
+        csv_without_timing(&dir.join("data/runs.csv")),
+        "docs/data/runs.csv is stale: run `cargo xtask reproduce` and commit"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_bad_scenario_is_named_the_others_run_and_nothing_is_written() {
+    let configs = scratch("configs");
+    let out_dir = scratch("out");
+    let good = std::fs::read_to_string(repo().join("configs/env_a.toml")).unwrap();
+    std::fs::write(configs.join("good.toml"), &good).unwrap();
+    std::fs::write(
+        configs.join("bad.toml"),
+        good.replace("k_att = 2.0", "k_att = nan"),
+    )
+    .unwrap();
+    std::fs::write(out_dir.join("reproduction.md"), "a good report\n").unwrap();
+    let out = reproduce(&[
+        "--quick",
+        "--configs",
+        configs.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("bad.toml: parameters.k_att = NaN"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("env_a:"),
+        "the good scenario still ran: {stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out_dir.join("reproduction.md")).unwrap(),
+        "a good report\n"
+    );
+    assert!(!out_dir.join("data").exists());
+    for dir in [configs, out_dir] {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
+#[test]
+fn only_selects_a_scenario_and_rejects_unknown_names() {
+    let dir = scratch("only");
+    let out = reproduce(&["--quick", "--only", "env_b", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = std::fs::read_to_string(dir.join("reproduction.md")).unwrap();
+    assert!(report.contains("## env_b") && !report.contains("## env_a"));
+    let out = reproduce(&["--quick", "--only", "env_z", "--out", dir.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("env_z"));
+    let _ = std::fs::remove_dir_all(dir);
+}
