@@ -120,6 +120,68 @@ struct PieceKernel {
     sin_start: f64,
 }
 
+/// Coefficients of a sample as combinations of a segment's three vectors: position uses all
+/// three, velocity and acceleration the second and third.
+struct Weights {
+    position: [f64; 3],
+    velocity: [f64; 2],
+    acceleration: [f64; 2],
+}
+
+impl Weights {
+    #[inline(always)]
+    fn apply(
+        &self,
+        first: &[f64],
+        second: &[f64],
+        third: &[f64],
+        q: &mut [f64],
+        dq: &mut [f64],
+        ddq: &mut [f64],
+    ) {
+        let [p0, p1, p2] = self.position;
+        let [v1, v2] = self.velocity;
+        let [a1, a2] = self.acceleration;
+        let outputs = q.iter_mut().zip(dq.iter_mut()).zip(ddq.iter_mut());
+        let inputs = first.iter().zip(second).zip(third);
+        for (((q, dq), ddq), ((x0, x1), x2)) in outputs.zip(inputs) {
+            *q = p0 * x0 + p1 * x1 + p2 * x2;
+            *dq = v1 * x1 + v2 * x2;
+            *ddq = a1 * x1 + a2 * x2;
+        }
+    }
+
+    #[inline(always)]
+    fn apply_fixed<const N: usize>(
+        &self,
+        first: &[f64],
+        second: &[f64],
+        third: &[f64],
+        q: &mut [f64],
+        dq: &mut [f64],
+        ddq: &mut [f64],
+    ) {
+        let fixed = (
+            <&[f64; N]>::try_from(first),
+            <&[f64; N]>::try_from(second),
+            <&[f64; N]>::try_from(third),
+            <&mut [f64; N]>::try_from(q),
+            <&mut [f64; N]>::try_from(dq),
+            <&mut [f64; N]>::try_from(ddq),
+        );
+        if let (Ok(x0), Ok(x1), Ok(x2), Ok(q), Ok(dq), Ok(ddq)) = fixed {
+            let [p0, p1, p2] = self.position;
+            let [v1, v2] = self.velocity;
+            let [a1, a2] = self.acceleration;
+            for j in 0..N {
+                q[j] = p0 * x0[j] + p1 * x1[j] + p2 * x2[j];
+                dq[j] = v1 * x1[j] + v2 * x2[j];
+                ddq[j] = a1 * x1[j] + a2 * x2[j];
+            }
+        }
+    }
+}
+
 impl Trajectory {
     pub(crate) fn from_pieces(
         start: DVector<f64>,
@@ -332,25 +394,17 @@ impl Trajectory {
         let (first, rest) = vectors.split_at(n);
         let (second, third) = rest.split_at(n);
         let u = piece.path_acceleration + jerk * tau;
-        let outputs = state
-            .position
-            .as_mut_slice()
-            .iter_mut()
-            .zip(state.velocity.as_mut_slice())
-            .zip(state.acceleration.as_mut_slice());
-        let inputs = first.iter().zip(second).zip(third);
-        if kernel.angle.is_nan() {
-            // Line: first = start, second = end, third = direction. (1 − f)a + fb is exact at
-            // both ends.
+        // Every output is a combination of the segment's three vectors (line: start, end,
+        // direction; arc: centre, x axis, y axis), so one loop serves both.
+        let weights = if kernel.angle.is_nan() {
+            // (1 − f)a + fb is exact at both ends of a line.
             let f = (s * kernel.inv_scale).clamp(0.0, 1.0);
-            let g = 1.0 - f;
-            for (((q, dq), ddq), ((start, end), direction)) in outputs.zip(inputs) {
-                *q = g * start + f * end;
-                *dq = direction * speed;
-                *ddq = direction * u;
+            Weights {
+                position: [1.0 - f, f, 0.0],
+                velocity: [0.0, speed],
+                acceleration: [0.0, u],
             }
         } else {
-            // Arc: first = centre, second = x axis, third = y axis; θ = θ_start + δ.
             let r = kernel.scale;
             let delta = (s * kernel.inv_scale).clamp(0.0, kernel.angle) - kernel.theta_start;
             let (sin_delta, cos_delta) = if delta.abs() <= 1.0 {
@@ -361,13 +415,21 @@ impl Trajectory {
             let cos = kernel.cos_start * cos_delta - kernel.sin_start * sin_delta;
             let sin = kernel.sin_start * cos_delta + kernel.cos_start * sin_delta;
             let centripetal = speed * speed * kernel.inv_scale;
-            for (((q, dq), ddq), ((center, x_axis), y_axis)) in outputs.zip(inputs) {
-                let radial = cos * x_axis + sin * y_axis;
-                let tangent = cos * y_axis - sin * x_axis;
-                *q = center + r * radial;
-                *dq = tangent * speed;
-                *ddq = tangent * u - radial * centripetal;
+            Weights {
+                position: [1.0, r * cos, r * sin],
+                velocity: [-speed * sin, speed * cos],
+                acceleration: [-u * sin - centripetal * cos, u * cos - centripetal * sin],
             }
+        };
+        let q = state.position.as_mut_slice();
+        let dq = state.velocity.as_mut_slice();
+        let ddq = state.acceleration.as_mut_slice();
+        // Fixed sizes let the compiler unroll the common arms; other joint counts take the
+        // general loop.
+        match n {
+            6 => weights.apply_fixed::<6>(first, second, third, q, dq, ddq),
+            7 => weights.apply_fixed::<7>(first, second, third, q, dq, ddq),
+            _ => weights.apply(first, second, third, q, dq, ddq),
         }
         Ok(())
     }
@@ -486,21 +548,36 @@ mod tests {
     /// direct one (binary search, `Segment::evaluate`, `sin_cos`).
     #[test]
     fn fast_sampling_matches_direct_evaluation() {
-        let path = JointPath::from_rows(&[
-            vec![0.0, 1.2, -1.0],
-            vec![0.6, 1.0, -1.4],
-            vec![1.1, 1.4, -0.8],
-            vec![0.9, 0.7, -1.6],
-        ])
-        .unwrap();
+        // 6 and 7 joints take the fixed-size arms, 3 the general loop.
+        for n in [3, 6, 7] {
+            check_fast_sampling(n);
+        }
+    }
+
+    fn check_fast_sampling(n: usize) {
+        let base = [
+            [0.0, 1.2, -1.0],
+            [0.6, 1.0, -1.4],
+            [1.1, 1.4, -0.8],
+            [0.9, 0.7, -1.6],
+        ];
+        let rows: Vec<Vec<f64>> = base
+            .iter()
+            .map(|row| {
+                (0..n)
+                    .map(|j| row[j % 3] * (1.0 + 0.1 * j as f64))
+                    .collect()
+            })
+            .collect();
+        let path = JointPath::from_rows(&rows).unwrap();
         let limits =
-            JointLimits::new(DVector::from_element(3, 1.0), DVector::from_element(3, 3.0)).unwrap();
+            JointLimits::new(DVector::from_element(n, 1.0), DVector::from_element(n, 3.0)).unwrap();
         let blended =
             blend_corners(&path, BlendOptions::with_max_deviation(0.2), |_, _| true).unwrap();
         let trajectory =
             crate::time_optimal(&blended, &limits, TimeOptimalOptions::default()).unwrap();
-        let mut state = JointState::zeros(3);
-        let (mut q, mut dq, mut ddq) = (vec![0.0; 3], vec![0.0; 3], vec![0.0; 3]);
+        let mut state = JointState::zeros(n);
+        let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         // Every piece start plus a fine sweep.
         let mut times = trajectory.piece_times.clone();
         times.extend((0..5000).map(|k| trajectory.duration() * k as f64 / 5000.0));
@@ -516,7 +593,7 @@ mod tests {
                 .clamp(piece.s_start, piece.s_end);
             let speed = (piece.speed_start + piece.path_acceleration * tau).max(0.0);
             trajectory.segments[piece.segment].evaluate(s, &mut q, &mut dq, &mut ddq);
-            for j in 0..3 {
+            for j in 0..n {
                 assert!((state.position[j] - q[j]).abs() < 1e-12);
                 assert!((state.velocity[j] - dq[j] * speed).abs() < 1e-12);
                 let a = dq[j] * piece.path_acceleration + ddq[j] * speed * speed;
