@@ -1,5 +1,6 @@
 //! `cargo xtask <command>`: repository tasks, flags parsed here and nowhere else.
 
+mod bench;
 mod figures;
 mod output;
 mod report;
@@ -23,6 +24,9 @@ enum Command {
     /// Run every scenario in configs/ and write the paper's tables and
     /// figures beside ours: docs/reproduction.md, docs/figures/, docs/data/.
     Reproduce(reproduce::Options),
+    /// Run every criterion benchmark briefly and print one table of medians
+    /// (targets beside their same-run baselines; see docs/performance.md).
+    Bench(bench::Options),
 }
 
 /// The repository root (xtask lives one level below it).
@@ -35,6 +39,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Reproduce(options) => reproduce::run(&options),
+        Command::Bench(options) => bench::run(&options),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -134,8 +134,8 @@ impl ConvexObstacle<2> for Polygon2 {
     }
 
     /// On the half-planes directly: the repulsive field asks this for every
-    /// sample near an obstacle, and parry's general projection costs several
-    /// times more (measured in benches/queries.rs).
+    /// sample near an obstacle, and with parry's general projection here
+    /// RRT+APF on Environment A ran 1.7 × slower (docs/performance.md).
     #[inline]
     fn nearest_boundary_point(&self, p: &[f64; 2]) -> ([f64; 2], bool) {
         let n = self.vertices.len();
