@@ -91,7 +91,7 @@ impl<const N: usize> Repulsion<N> {
     /// infinite: the field's value at 1 % of its influence distance, which is
     /// far larger than anywhere outside yet finite, so a sum stays usable.
     pub fn inside_magnitude(field: &RepulsiveField) -> f64 {
-        field.magnitude_at(0.01 * field.influence.max(field.unit * 1e-3))
+        field.magnitude_at(0.01 * field.influence)
     }
 }
 

@@ -197,9 +197,8 @@ impl<const N: usize, O: ConvexObstacle<N>> ValidityChecker<N> for World<N, O> {
     fn segment_clearance(&self, a: &[f64; N], b: &[f64; N]) -> f64 {
         let mut best = f64::INFINITY;
         for (bx, o) in self.boxes.iter().zip(&self.obstacles) {
-            // The distance from the segment to the box bounds the distance to
-            // the obstacle from below; the segment's nearer end bounds it
-            // loosely, so only skip when even the box is already farther.
+            // Every point of the segment lies within half its length of an
+            // end, so this bounds the segment-to-obstacle distance from below.
             let lower = box_distance_squared(bx, a)
                 .min(box_distance_squared(bx, b))
                 .sqrt()
