@@ -253,17 +253,8 @@ impl C5Solver {
     }
 
     fn check_target(target: &Isometry3<f64>) -> Result<(), AnalyticalIkError> {
-        if let Some(value) = target.translation.vector.iter().find(|v| !v.is_finite()) {
-            return Err(AnalyticalIkError::NonFiniteTarget {
-                field: "translation",
-                value: *value,
-            });
-        }
-        if let Some(value) = target.rotation.coords.iter().find(|v| !v.is_finite()) {
-            return Err(AnalyticalIkError::NonFiniteTarget {
-                field: "rotation",
-                value: *value,
-            });
+        if let Some((field, value)) = crate::error::non_finite_part(target) {
+            return Err(AnalyticalIkError::NonFiniteTarget { field, value });
         }
         Ok(())
     }

@@ -160,3 +160,13 @@ pub enum KinematicsError {
         reason: String,
     },
 }
+
+/// The first non-finite part of a target pose, named as the IK errors name
+/// it (`translation` or `rotation`), with its value.
+pub(crate) fn non_finite_part(target: &nalgebra::Isometry3<f64>) -> Option<(&'static str, f64)> {
+    let translation = target.translation.vector.iter().find(|v| !v.is_finite());
+    let rotation = target.rotation.coords.iter().find(|v| !v.is_finite());
+    translation
+        .map(|v| ("translation", *v))
+        .or_else(|| rotation.map(|v| ("rotation", *v)))
+}

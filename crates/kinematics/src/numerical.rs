@@ -245,17 +245,8 @@ impl NumericalIk {
                 return Err(IkError::InvalidOption { field, value: 0.0 });
             }
         }
-        if let Some(value) = target.translation.vector.iter().find(|v| !v.is_finite()) {
-            return Err(IkError::NonFiniteTarget {
-                field: "translation",
-                value: *value,
-            });
-        }
-        if let Some(value) = target.rotation.coords.iter().find(|v| !v.is_finite()) {
-            return Err(IkError::NonFiniteTarget {
-                field: "rotation",
-                value: *value,
-            });
+        if let Some((field, value)) = crate::error::non_finite_part(target) {
+            return Err(IkError::NonFiniteTarget { field, value });
         }
         Ok(())
     }
