@@ -183,20 +183,7 @@ impl C5Solver {
         let pattern_a = [None, Some(0.0), None, None, Some(0.0), Some(0.0)];
         for (i, row) in rows.iter().enumerate() {
             let owner = format!("DH row {}", i + 1);
-            for (field, value) in [
-                ("a", row.a),
-                ("alpha", row.alpha),
-                ("d", row.d),
-                ("theta_offset", row.theta_offset),
-            ] {
-                if !value.is_finite() {
-                    return Err(KinematicsError::NonFinite {
-                        owner,
-                        field,
-                        value,
-                    });
-                }
-            }
+            row.check_finite(i)?;
             if row.kind != DhJointKind::Revolute {
                 return Err(KinematicsError::InvalidValue {
                     owner,

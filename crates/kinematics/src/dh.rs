@@ -47,6 +47,29 @@ pub struct DhRow {
 }
 
 impl DhRow {
+    /// Whether every number of row `index` (0-based; errors count from 1,
+    /// as tables do) is finite.
+    ///
+    /// # Errors
+    /// [`KinematicsError::NonFinite`] naming the row, the field and the value.
+    pub(crate) fn check_finite(&self, index: usize) -> Result<(), KinematicsError> {
+        for (field, value) in [
+            ("a", self.a),
+            ("alpha", self.alpha),
+            ("d", self.d),
+            ("theta_offset", self.theta_offset),
+        ] {
+            if !value.is_finite() {
+                return Err(KinematicsError::NonFinite {
+                    owner: format!("DH row {}", index + 1),
+                    field,
+                    value,
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// A revolute row without a θ offset.
     pub fn revolute(a: f64, alpha: f64, d: f64, limits: JointLimits) -> DhRow {
         DhRow {
@@ -106,20 +129,7 @@ impl Chain {
         rows: &[DhRow],
     ) -> Result<Chain, KinematicsError> {
         for (i, row) in rows.iter().enumerate() {
-            for (field, value) in [
-                ("a", row.a),
-                ("alpha", row.alpha),
-                ("d", row.d),
-                ("theta_offset", row.theta_offset),
-            ] {
-                if !value.is_finite() {
-                    return Err(KinematicsError::NonFinite {
-                        owner: format!("DH row {}", i + 1),
-                        field,
-                        value,
-                    });
-                }
-            }
+            row.check_finite(i)?;
         }
         let mut joints = Vec::with_capacity(rows.len());
         let mut links = Vec::with_capacity(rows.len() + 1);
