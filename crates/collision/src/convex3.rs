@@ -5,8 +5,8 @@ use parry3d_f64::query::{self, PointQuery, Ray, RayCast};
 use parry3d_f64::shape::{ConvexPolyhedron, Cuboid, Segment, Shape};
 
 use crate::obstacle::ConvexObstacle;
-use crate::space::Bounds;
-use crate::vector;
+use fieldtree_core::Bounds;
+use fieldtree_core::vector;
 
 #[derive(Debug, Clone)]
 enum Solid {

@@ -3,7 +3,8 @@
 //! A [`World`] is a bounded set of closed convex obstacles: convex polygons
 //! in 2-D ([`World2`]: rectangles, rotated rectangles, the paper's irregular
 //! prisms), boxes and convex hulls in 3-D ([`World3`]). It answers what a
-//! planner asks through the [`ValidityChecker`] trait:
+//! planner asks through the seams of `fieldtree-core` ([`PointValidity`],
+//! [`MotionValidity`], [`Clearance`], [`PotentialField`]):
 //!
 //! - point validity and *exact* segment validity (the segment against each
 //!   shape, not a few samples along it);
@@ -12,11 +13,11 @@
 //!   surface-based (eq 2's gradient from the nearest boundary point).
 //!
 //! States are plain `[f64; N]` arrays ([`vector`] has the arithmetic), and a
-//! [`StateSpace`] gives their bounds and metric.
+//! world is the Euclidean [`StateSpace`] of its bounds.
 //!
 //! # Example
 //! ```
-//! use fieldtree_collision::{RepulsionSource, RepulsiveField, ValidityChecker, WorldSpec2};
+//! use fieldtree_collision::{PointValidity, PotentialField, RepulsionSource, RepulsiveField, WorldSpec2};
 //! let spec: WorldSpec2 = toml::from_str(r#"
 //!     bounds = { min = [0.0, 0.0], max = [1000.0, 1000.0] }
 //!     [[obstacles]]
@@ -34,23 +35,23 @@
 //! ```
 #![warn(missing_docs)]
 
-mod checker;
 mod convex3;
 mod error;
-mod field;
 mod obstacle;
 mod polygon2;
-mod space;
 mod spec;
-pub mod vector;
 mod world;
 
-pub use checker::ValidityChecker;
+// The seams a world implements, re-exported so a user of this crate alone
+// names them from one place.
+pub use fieldtree_core::{
+    Bounds, Clearance, MotionCheck, MotionValidity, PointValidity, PotentialField, Repulsion,
+    RepulsionSource, RepulsiveField, StateSpace, vector,
+};
+
 pub use convex3::Convex3;
 pub use error::WorldError;
-pub use field::{Repulsion, RepulsionSource, RepulsiveField};
 pub use obstacle::ConvexObstacle;
 pub use polygon2::Polygon2;
-pub use space::{Bounds, StateSpace};
 pub use spec::{BoundsSpec2, BoundsSpec3, ObstacleSpec2, ObstacleSpec3, WorldSpec2, WorldSpec3};
 pub use world::{NearestObstacle, World, World2, World3};

@@ -1,6 +1,6 @@
 //! What a world needs to know about one convex obstacle.
 
-use crate::space::Bounds;
+use fieldtree_core::Bounds;
 
 /// A closed convex obstacle in `N` dimensions.
 ///

@@ -6,8 +6,8 @@ use parry2d_f64::query;
 use parry2d_f64::shape::{ConvexPolygon, Segment};
 
 use crate::obstacle::ConvexObstacle;
-use crate::space::Bounds;
-use crate::vector;
+use fieldtree_core::Bounds;
+use fieldtree_core::vector;
 
 /// A closed convex polygon with its edges pre-digested for exact segment tests.
 #[derive(Debug, Clone)]

@@ -10,8 +10,8 @@ use crate::convex3::{Convex3, rotation_from_rpy};
 use crate::error::WorldError;
 use crate::obstacle::ConvexObstacle;
 use crate::polygon2::{Polygon2, area_and_centroid};
-use crate::space::Bounds;
 use crate::world::{World2, World3};
+use fieldtree_core::Bounds;
 
 /// An axis-aligned extent, `min` to `max`, in 2-D.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -311,7 +311,7 @@ impl WorldSpec2 {
     ///
     /// # Example
     /// ```
-    /// use fieldtree_collision::{ValidityChecker, WorldSpec2};
+    /// use fieldtree_collision::{Clearance, MotionValidity, PointValidity, PotentialField, WorldSpec2};
     /// let spec: WorldSpec2 = toml::from_str(r#"
     ///     bounds = { min = [0.0, 0.0], max = [100.0, 100.0] }
     ///     [[obstacles]]
@@ -320,8 +320,8 @@ impl WorldSpec2 {
     ///     max = [60.0, 60.0]
     /// "#).unwrap();
     /// let world = spec.build().unwrap();
-    /// assert!(!world.segment_valid(&[10.0, 50.0], &[90.0, 50.0]));
-    /// assert!(world.segment_valid(&[10.0, 10.0], &[90.0, 10.0]));
+    /// assert!(!world.motion_valid(&[10.0, 50.0], &[90.0, 50.0]));
+    /// assert!(world.motion_valid(&[10.0, 10.0], &[90.0, 10.0]));
     /// assert_eq!(world.clearance(&[50.0, 30.0]), 10.0);
     /// ```
     pub fn build(&self) -> Result<World2, WorldError> {
@@ -423,7 +423,7 @@ impl WorldSpec3 {
     ///
     /// # Example
     /// ```
-    /// use fieldtree_collision::{ValidityChecker, WorldSpec3};
+    /// use fieldtree_collision::{Clearance, MotionValidity, PointValidity, PotentialField, WorldSpec3};
     /// let spec: WorldSpec3 = toml::from_str(r#"
     ///     bounds = { min = [-1.0, -1.0, 0.0], max = [1.0, 1.0, 1.0] }
     ///     [[obstacles]]
@@ -432,8 +432,8 @@ impl WorldSpec3 {
     ///     max = [0.3, 0.5, 0.6]
     /// "#).unwrap();
     /// let world = spec.build().unwrap();
-    /// assert!(!world.segment_valid(&[0.0, 0.0, 0.3], &[0.5, 0.0, 0.3]));
-    /// assert!(world.segment_valid(&[0.0, 0.0, 0.7], &[0.5, 0.0, 0.7]));
+    /// assert!(!world.motion_valid(&[0.0, 0.0, 0.3], &[0.5, 0.0, 0.3]));
+    /// assert!(world.motion_valid(&[0.0, 0.0, 0.7], &[0.5, 0.0, 0.7]));
     /// ```
     pub fn build(&self) -> Result<World3, WorldError> {
         let bounds = build_bounds(self.bounds.min, self.bounds.max)?;

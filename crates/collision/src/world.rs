@@ -1,12 +1,13 @@
 //! A bounded world of convex obstacles, and the queries planners ask of it.
 
-use crate::checker::ValidityChecker;
+use fieldtree_core::{
+    Bounds, Clearance, MotionCheck, MotionValidity, PointValidity, PotentialField, Repulsion,
+    RepulsionSource, RepulsiveField, StateSpace, vector,
+};
+
 use crate::convex3::Convex3;
-use crate::field::{Repulsion, RepulsionSource, RepulsiveField};
 use crate::obstacle::{ConvexObstacle, box_distance_squared, segment_box_overlaps};
 use crate::polygon2::Polygon2;
-use crate::space::{Bounds, StateSpace};
-use crate::vector;
 
 /// Bounds and the obstacles inside them.
 ///
@@ -170,14 +171,18 @@ impl<const N: usize, O> StateSpace<N> for World<N, O> {
     }
 }
 
-impl<const N: usize, O: ConvexObstacle<N>> ValidityChecker<N> for World<N, O> {
+impl<const N: usize, O: ConvexObstacle<N>> PointValidity<N> for World<N, O> {
+    /// Inside the bounds and outside every obstacle.
     #[inline]
     fn point_valid(&self, q: &[f64; N]) -> bool {
         self.bounds.contains(q) && self.obstacle_at(q).is_none()
     }
+}
 
+impl<const N: usize, O: ConvexObstacle<N>> MotionValidity<N> for World<N, O> {
+    /// The segment against every shape it reaches, analytically: exact.
     #[inline]
-    fn segment_valid(&self, a: &[f64; N], b: &[f64; N]) -> bool {
+    fn motion_valid(&self, a: &[f64; N], b: &[f64; N]) -> bool {
         // The bounds are convex, so a segment is inside them iff its ends are.
         if !(self.bounds.contains(a) && self.bounds.contains(b)) {
             return false;
@@ -189,12 +194,18 @@ impl<const N: usize, O: ConvexObstacle<N>> ValidityChecker<N> for World<N, O> {
             .any(|(bx, o)| segment_box_overlaps(bx, a, b) && o.intersects_segment(a, b))
     }
 
+    fn motion_check(&self) -> MotionCheck {
+        MotionCheck::Exact
+    }
+}
+
+impl<const N: usize, O: ConvexObstacle<N>> Clearance<N> for World<N, O> {
     fn clearance(&self, q: &[f64; N]) -> f64 {
         self.nearest_obstacle(q)
             .map_or(f64::INFINITY, |n| n.distance)
     }
 
-    fn segment_clearance(&self, a: &[f64; N], b: &[f64; N]) -> f64 {
+    fn motion_clearance(&self, a: &[f64; N], b: &[f64; N]) -> f64 {
         let mut best = f64::INFINITY;
         for (bx, o) in self.boxes.iter().zip(&self.obstacles) {
             // Every point of the segment lies within half its length of an
@@ -210,7 +221,9 @@ impl<const N: usize, O: ConvexObstacle<N>> ValidityChecker<N> for World<N, O> {
         }
         best
     }
+}
 
+impl<const N: usize, O: ConvexObstacle<N>> PotentialField<N> for World<N, O> {
     fn repulsion(&self, q: &[f64; N], field: &RepulsiveField) -> Repulsion<N> {
         match field.source {
             RepulsionSource::Centre => self.centre_repulsion(q, field),

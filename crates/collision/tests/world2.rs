@@ -1,7 +1,8 @@
 //! 2-D world queries checked against brute-force references.
 
 use fieldtree_collision::{
-    ObstacleSpec2, RepulsionSource, RepulsiveField, ValidityChecker, World2, WorldSpec2,
+    Clearance, MotionValidity, ObstacleSpec2, PointValidity, PotentialField, RepulsionSource,
+    RepulsiveField, World2, WorldSpec2,
 };
 use proptest::prelude::*;
 
@@ -62,7 +63,7 @@ proptest! {
         ax in 0.0..100.0f64, ay in 0.0..100.0f64, bx in 0.0..100.0f64, by in 0.0..100.0f64,
     ) {
         let w = triangle_and_rotated_square();
-        let exact_hit = !w.segment_valid(&[ax, ay], &[bx, by]);
+        let exact_hit = !w.motion_valid(&[ax, ay], &[bx, by]);
         let sampled_hit = reference_segment_hits(&w, [ax, ay], [bx, by]);
         // Sampling can miss a clipped corner thinner than its spacing, never
         // the reverse: a sampled hit is a real hit.
@@ -70,7 +71,7 @@ proptest! {
             prop_assert!(exact_hit);
         }
         if exact_hit && !sampled_hit {
-            let clearance = w.segment_clearance(&[ax, ay], &[bx, by]);
+            let clearance = w.motion_clearance(&[ax, ay], &[bx, by]);
             prop_assert_eq!(clearance, 0.0);
         }
     }
@@ -114,15 +115,12 @@ fn touching_a_corner_is_a_collision() {
         max = [6.0, 6.0]
         "#,
     );
-    assert!(!w.segment_valid(&[2.0, 2.0], &[4.0, 4.0]));
-    assert!(
-        !w.segment_valid(&[2.0, 6.0], &[8.0, 6.0]),
-        "grazing an edge"
-    );
-    assert!(w.segment_valid(&[2.0, 6.000001], &[8.0, 6.000001]));
+    assert!(!w.motion_valid(&[2.0, 2.0], &[4.0, 4.0]));
+    assert!(!w.motion_valid(&[2.0, 6.0], &[8.0, 6.0]), "grazing an edge");
+    assert!(w.motion_valid(&[2.0, 6.000001], &[8.0, 6.000001]));
     assert!(!w.point_valid(&[11.0, 5.0]), "outside the bounds");
     assert!(
-        !w.segment_valid(&[1.0, 1.0], &[1.0, 11.0]),
+        !w.motion_valid(&[1.0, 1.0], &[1.0, 11.0]),
         "leaving the bounds"
     );
 }

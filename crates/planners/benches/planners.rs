@@ -11,7 +11,8 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fieldtree_collision::{
-    RepulsionSource, RepulsiveField, StateSpace, ValidityChecker, World2, WorldSpec2, vector,
+    MotionValidity, PointValidity, RepulsionSource, RepulsiveField, StateSpace, World2, WorldSpec2,
+    vector,
 };
 use fieldtree_planners::{
     Budget, NearestIndex, Planner, Problem, Rrt, RrtApf, RrtApfParams, RrtParams,
@@ -138,7 +139,7 @@ fn segments(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) & 1023;
             let (p, q) = &segs[k];
-            black_box(env_b.segment_valid(p, q))
+            black_box(env_b.motion_valid(p, q))
         })
     });
     g.bench_function("sampled_1px_baseline", |b| {

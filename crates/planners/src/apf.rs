@@ -1,11 +1,10 @@
 //! Artificial potential field descent, the paper's Algorithm 2 with eqs 1–2.
 
-use fieldtree_collision::{RepulsiveField, ValidityChecker, vector};
+use fieldtree_core::{Budget, Clock, ParamError, PlanError, Planner, Problem, SearchStats};
+use fieldtree_core::{MotionValidity, PointValidity, PotentialField, RepulsiveField, StateSpace};
+use fieldtree_core::{Solution, Tree, non_negative, positive, vector};
 use fieldtree_sampling::attractive_force;
 use rand::Rng;
-
-use crate::problem::{Budget, Clock, ParamError, PlanError, Planner, Problem, SearchStats};
-use crate::problem::{Solution, Tree, positive};
 
 /// Parameters of [`Apf`], in world units except the gains (field units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,7 +34,7 @@ impl ApfParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         positive("step", self.step)?;
         positive("k_att", self.k_att)?;
-        crate::problem::non_negative("k_rep", self.repulsion.gain)?;
+        non_negative("k_rep", self.repulsion.gain)?;
         positive("influence_dist", self.repulsion.influence)?;
         positive("unit", self.repulsion.unit)?;
         positive("goal_region", self.goal_region)?;
@@ -101,7 +100,7 @@ impl Apf {
     }
 
     /// The total force of eqs 1–2 at `q`, world units.
-    pub fn total_force<const N: usize, W: ValidityChecker<N>>(
+    pub fn total_force<const N: usize, W: PotentialField<N> + ?Sized>(
         &self,
         world: &W,
         q: &[f64; N],
@@ -167,12 +166,11 @@ fn chain<const N: usize>(path: &[[f64; N]]) -> Tree<N> {
     }
 }
 
-impl<const N: usize> Planner<N> for Apf {
-    fn name(&self) -> &'static str {
-        "apf"
-    }
-
-    fn solve<W: ValidityChecker<N>, R: Rng + ?Sized>(
+impl<const N: usize, W> Planner<N, W> for Apf
+where
+    W: StateSpace<N> + PointValidity<N> + MotionValidity<N> + PotentialField<N>,
+{
+    fn solve<R: Rng + ?Sized>(
         &self,
         problem: &Problem<'_, N, W>,
         _rng: &mut R,
@@ -189,7 +187,7 @@ impl<const N: usize> Planner<N> for Apf {
             stats.iterations = iteration;
             if vector::distance(&q, &goal) < self.params.goal_region {
                 stats.collision_checks += 1;
-                if world.segment_valid(&q, &goal) {
+                if world.motion_valid(&q, &goal) {
                     if q != goal {
                         path.push(goal);
                     }
@@ -214,7 +212,7 @@ impl<const N: usize> Planner<N> for Apf {
             }
             let next = vector::add_scaled(&q, &force, self.params.step / magnitude);
             stats.collision_checks += 1;
-            if !world.segment_valid(&q, &next) {
+            if !world.motion_valid(&q, &next) {
                 return Err(PlanError::StepCollides {
                     from: q,
                     to: next,

@@ -5,10 +5,11 @@
 //!   oscillations reported as typed failures.
 //! - [`RrtApf`]: Algorithm 3 with section 2.4's repulsive re-selection.
 //!
-//! Each implements [`Planner`]: it takes a [`Problem`] (a
-//! [`ValidityChecker`](fieldtree_collision::ValidityChecker), a start and a
-//! goal), an RNG and a [`Budget`], and returns a [`Solution`] or a
-//! [`PlanError`]. States are `[f64; N]`: the same code plans in a 2-D map, a
+//! Each implements `fieldtree-core`'s [`Planner`] seam: it takes a
+//! [`Problem`] (a world, a start and a goal), an RNG and a [`Budget`], and
+//! returns a [`Solution`] or a [`PlanError`]. Each asks of the world only what
+//! it uses: RRT a state space with point and motion validity, RRT+APF and APF
+//! also a [`PotentialField`](fieldtree_core::PotentialField). States are `[f64; N]`: the same code plans in a 2-D map, a
 //! 3-D workspace or a 6-D joint space. [`metrics`] defines the quality
 //! measures the paper reports.
 //!
@@ -40,13 +41,14 @@
 mod apf;
 pub mod metrics;
 mod nearest;
-mod problem;
 mod rrt;
 mod rrt_apf;
 mod tree_search;
 
 pub use apf::{Apf, ApfParams};
+pub use fieldtree_core::{
+    Budget, Clock, ParamError, PlanError, Planner, Problem, SearchStats, Solution, Tree,
+};
 pub use nearest::NearestIndex;
-pub use problem::{Budget, ParamError, PlanError, Planner, Problem, SearchStats, Solution, Tree};
 pub use rrt::{Rrt, RrtParams};
 pub use rrt_apf::{RrtApf, RrtApfParams};

@@ -2,7 +2,7 @@
 //!
 //! All take a polyline `path` (the states a planner returned, in order).
 
-use fieldtree_collision::{ValidityChecker, vector};
+use fieldtree_core::{Clearance, vector};
 
 /// Sum of the Euclidean lengths of the path's segments.
 pub fn path_length<const N: usize>(path: &[[f64; N]]) -> f64 {
@@ -71,13 +71,16 @@ pub fn curvature_variation<const N: usize>(path: &[[f64; N]]) -> Option<f64> {
 
 /// Smallest distance from any point of the path (its segments, not only its
 /// vertices) to any obstacle; `+∞` in an empty world.
-pub fn min_clearance<const N: usize, W: ValidityChecker<N>>(path: &[[f64; N]], world: &W) -> f64 {
+pub fn min_clearance<const N: usize, W: Clearance<N> + ?Sized>(
+    path: &[[f64; N]],
+    world: &W,
+) -> f64 {
     match path {
         [] => f64::INFINITY,
         [q] => world.clearance(q),
         _ => path
             .windows(2)
-            .map(|w| world.segment_clearance(&w[0], &w[1]))
+            .map(|w| world.motion_clearance(&w[0], &w[1]))
             .fold(f64::INFINITY, f64::min),
     }
 }

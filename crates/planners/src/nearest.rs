@@ -91,10 +91,10 @@ mod tests {
             let (id, d) = index.nearest(&q).unwrap();
             let best = points
                 .iter()
-                .map(|p| fieldtree_collision::vector::distance(p, &q))
+                .map(|p| fieldtree_core::vector::distance(p, &q))
                 .fold(f64::INFINITY, f64::min);
             assert!((d - best).abs() < 1e-9);
-            assert!((fieldtree_collision::vector::distance(&points[id], &q) - best).abs() < 1e-9);
+            assert!((fieldtree_core::vector::distance(&points[id], &q) - best).abs() < 1e-9);
         }
     }
 

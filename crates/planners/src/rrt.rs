@@ -1,11 +1,10 @@
 //! RRT, the paper's Algorithm 1.
 
-use fieldtree_collision::ValidityChecker;
+use fieldtree_core::{Budget, ParamError, PlanError, Planner, Problem, Solution};
+use fieldtree_core::{MotionValidity, PointValidity, StateSpace, positive, probability};
 use rand::Rng;
 
-use crate::problem::{Budget, ParamError, PlanError, Planner, Problem, Solution};
-use crate::problem::{positive, probability};
-use crate::tree_search::Growth;
+use crate::tree_search::{Growth, NoField};
 
 /// Parameters of [`Rrt`], in world units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,12 +74,11 @@ impl Rrt {
     }
 }
 
-impl<const N: usize> Planner<N> for Rrt {
-    fn name(&self) -> &'static str {
-        "rrt"
-    }
-
-    fn solve<W: ValidityChecker<N>, R: Rng + ?Sized>(
+impl<const N: usize, W> Planner<N, W> for Rrt
+where
+    W: StateSpace<N> + PointValidity<N> + MotionValidity<N>,
+{
+    fn solve<R: Rng + ?Sized>(
         &self,
         problem: &Problem<'_, N, W>,
         rng: &mut R,
@@ -90,8 +88,7 @@ impl<const N: usize> Planner<N> for Rrt {
             step: self.params.step,
             goal_sample_rate: self.params.goal_sample_rate,
             goal_region: self.params.goal_region,
-            bias: None,
-            reselection: None,
+            hooks: NoField,
         }
         .run(problem, rng, budget)
     }

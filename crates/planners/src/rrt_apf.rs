@@ -1,12 +1,12 @@
 //! RRT+APF, the paper's Algorithm 3 with section 2.4's repulsive re-selection.
 
-use fieldtree_collision::{RepulsiveField, ValidityChecker};
+use fieldtree_core::{Budget, ParamError, PlanError, Planner, Problem, Solution};
+use fieldtree_core::{MotionValidity, PointValidity, PotentialField, RepulsiveField, StateSpace};
+use fieldtree_core::{non_negative, positive, probability};
 use fieldtree_sampling::{AttractiveBias, BiasKind};
 use rand::Rng;
 
-use crate::problem::{Budget, ParamError, PlanError, Planner, Problem, Solution};
-use crate::problem::{non_negative, positive, probability};
-use crate::tree_search::{Growth, Reselection};
+use crate::tree_search::{FieldHooks, Growth, Reselection};
 
 /// Parameters of [`RrtApf`], in world units except the gains (field units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,12 +104,11 @@ impl RrtApf {
     }
 }
 
-impl<const N: usize> Planner<N> for RrtApf {
-    fn name(&self) -> &'static str {
-        "rrt_apf"
-    }
-
-    fn solve<W: ValidityChecker<N>, R: Rng + ?Sized>(
+impl<const N: usize, W> Planner<N, W> for RrtApf
+where
+    W: StateSpace<N> + PointValidity<N> + MotionValidity<N> + PotentialField<N>,
+{
+    fn solve<R: Rng + ?Sized>(
         &self,
         problem: &Problem<'_, N, W>,
         rng: &mut R,
@@ -120,20 +119,22 @@ impl<const N: usize> Planner<N> for RrtApf {
             step: p.step,
             goal_sample_rate: p.goal_sample_rate,
             goal_region: p.goal_region,
-            bias: Some(AttractiveBias {
-                kind: p.bias,
-                goal: problem.goal,
-                gain: p.k_att,
-                step: p.step,
-                unit: p.repulsion.unit,
-                repulsion: Some(p.repulsion),
-            }),
-            reselection: Some(Reselection {
-                field: p.repulsion,
-                too_close: p.too_close,
-                max_push: p.max_push,
-                attempts: p.reselect_attempts,
-            }),
+            hooks: FieldHooks {
+                bias: AttractiveBias {
+                    kind: p.bias,
+                    goal: problem.goal,
+                    gain: p.k_att,
+                    step: p.step,
+                    unit: p.repulsion.unit,
+                    repulsion: Some(p.repulsion),
+                },
+                reselection: Reselection {
+                    field: p.repulsion,
+                    too_close: p.too_close,
+                    max_push: p.max_push,
+                    attempts: p.reselect_attempts,
+                },
+            },
         }
         .run(problem, rng, budget)
     }

@@ -50,7 +50,9 @@ fn dense_collision(path: &[[f64; 3]]) -> Option<[f64; 3]> {
     None
 }
 
-fn check<P: Planner<3>>(planner: &P) {
+/// Plans 20 seeds and checks every returned path; a success rate below
+/// `min_solved` of 20 fails (a rate, not "at least one").
+fn check<P: Planner<3, World3>>(name: &str, planner: &P, min_solved: usize) {
     let world = world();
     let (start, goal) = ([0.1, 0.0, 0.3], [0.8, 0.0, 0.3]);
     let problem = Problem::new(&world, start, goal);
@@ -68,35 +70,34 @@ fn check<P: Planner<3>>(planner: &P) {
                 solved += 1;
                 assert_eq!(solution.path.first(), Some(&start));
                 assert_eq!(solution.path.last(), Some(&goal));
-                assert_eq!(
-                    dense_collision(&solution.path),
-                    None,
-                    "{} seed {seed}",
-                    planner.name()
-                );
+                assert_eq!(dense_collision(&solution.path), None, "{name} seed {seed}");
                 assert_eq!(run(seed).unwrap().path, solution.path, "deterministic");
             }
             Err(e) => assert!(matches!(e, PlanError::IterationsExhausted { .. }), "{e}"),
         }
     }
-    assert!(solved >= 1, "{} solved no seed", planner.name());
+    eprintln!("{name}: {solved}/20 solved");
+    assert!(solved >= min_solved, "{name} solved {solved}/20 seeds");
 }
 
 #[test]
 fn rrt_plans_around_two_barriers_in_3d() {
     check(
+        "rrt",
         &Rrt::new(RrtParams {
             step: 0.05,
             goal_sample_rate: 0.15,
             goal_region: 0.06,
         })
         .unwrap(),
+        20,
     );
 }
 
 #[test]
 fn rrt_apf_plans_around_two_barriers_in_3d() {
     check(
+        "rrt_apf",
         &RrtApf::new(RrtApfParams {
             step: 0.05,
             goal_sample_rate: 0.15,
@@ -114,5 +115,6 @@ fn rrt_apf_plans_around_two_barriers_in_3d() {
             reselect_attempts: 2,
         })
         .unwrap(),
+        20,
     );
 }

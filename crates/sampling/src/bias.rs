@@ -1,6 +1,6 @@
 //! The attractive bias of RRT+APF: a raw sample pulled toward the goal.
 
-use fieldtree_collision::{RepulsiveField, ValidityChecker, vector};
+use fieldtree_core::{PotentialField, RepulsiveField, StateSpace, vector};
 use serde::{Deserialize, Serialize};
 
 /// How a sample is moved toward the goal.
@@ -66,7 +66,10 @@ impl<const N: usize> AttractiveBias<N> {
     /// let q = bias.apply(&[350.0, 950.0], &world);
     /// assert!((q[0] - 400.0).abs() < 1e-9 && (q[1] - 950.0).abs() < 1e-9);
     /// ```
-    pub fn apply<W: ValidityChecker<N>>(&self, q_rand: &[f64; N], checker: &W) -> [f64; N] {
+    pub fn apply<W>(&self, q_rand: &[f64; N], checker: &W) -> [f64; N]
+    where
+        W: StateSpace<N> + PotentialField<N> + ?Sized,
+    {
         let moved = match self.kind {
             BiasKind::InverseSquare => self.inverse_square(q_rand),
             BiasKind::NormalizedStep => {

@@ -13,7 +13,7 @@
 //!
 //! # Example
 //! ```
-//! use fieldtree_collision::Bounds;
+//! use fieldtree_core::Bounds;
 //! use fieldtree_sampling::{GoalBiasedSampler, Sampler};
 //! use rand_chacha::ChaCha8Rng;
 //! use rand::SeedableRng;
@@ -32,7 +32,7 @@ mod bias;
 
 pub use bias::{AttractiveBias, BiasKind, attractive_force};
 
-use fieldtree_collision::Bounds;
+use fieldtree_core::Bounds;
 use rand::{Rng, RngExt};
 
 /// Draws states for a planner.

@@ -1,4 +1,5 @@
-//! Repulsive potential fields around obstacles (paper eqs 2 and 10–15).
+//! Repulsive potential fields around obstacles (paper eqs 2 and 10–15): the
+//! optional seam a potential-field planner needs beyond validity.
 
 use serde::{Deserialize, Serialize};
 
@@ -93,6 +94,13 @@ impl<const N: usize> Repulsion<N> {
     pub fn inside_magnitude(field: &RepulsiveField) -> f64 {
         field.magnitude_at(0.01 * field.influence)
     }
+}
+
+/// A world that can say how its obstacles repel a state. Optional: plain
+/// sampling planners never ask for it, RRT+APF and APF do.
+pub trait PotentialField<const N: usize> {
+    /// The summed repulsion of `field` on `q`.
+    fn repulsion(&self, q: &[f64; N], field: &RepulsiveField) -> Repulsion<N>;
 }
 
 #[cfg(test)]

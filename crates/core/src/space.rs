@@ -1,4 +1,7 @@
-//! State spaces: where a planner's states live and how far apart they are.
+//! State spaces: where a planner's states live, how far apart two are, the
+//! straight motion between them and how to draw one uniformly.
+
+use rand::{Rng, RngExt};
 
 use crate::vector;
 
@@ -42,11 +45,25 @@ impl<const N: usize> Bounds<N> {
     }
 }
 
-/// A space of `N`-dimensional states with a metric and straight-line motions.
+/// A space of `N`-dimensional states with a metric, straight-line motions and
+/// uniform sampling (OMPL's `StateSpace` and `StateSampler` in one).
 ///
 /// The defaults are Euclidean, which is what the paper's 2-D and 3-D
 /// workspaces use and what a joint space with unit joint weights uses.
-/// A space with wrap-around joints or weighted joints overrides both methods.
+/// A space with wrap-around joints or weighted joints overrides the metric and
+/// the interpolation together.
+///
+/// # Example
+/// ```
+/// use fieldtree_core::{Bounds, BoxSpace, StateSpace};
+/// use rand::SeedableRng;
+/// let space = BoxSpace(Bounds::new([0.0, 0.0], [10.0, 5.0]));
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let q = space.sample_uniform(&mut rng);
+/// assert!(space.bounds().contains(&q));
+/// assert_eq!(space.interpolate(&[0.0, 0.0], &[4.0, 2.0], 0.5), [2.0, 1.0]);
+/// assert_eq!(space.distance(&[0.0, 0.0], &[3.0, 4.0]), 5.0);
+/// ```
 pub trait StateSpace<const N: usize> {
     /// The extent states are sampled from.
     fn bounds(&self) -> &Bounds<N>;
@@ -61,5 +78,24 @@ pub trait StateSpace<const N: usize> {
     #[inline]
     fn interpolate(&self, a: &[f64; N], b: &[f64; N], t: f64) -> [f64; N] {
         vector::lerp(a, b, t)
+    }
+
+    /// A state drawn uniformly from [`bounds`](Self::bounds), one draw from
+    /// `rng` per coordinate, lowest coordinate first (so a seed fixes it).
+    #[inline]
+    fn sample_uniform<R: Rng + ?Sized>(&self, rng: &mut R) -> [f64; N] {
+        let b = self.bounds();
+        std::array::from_fn(|i| b.lower[i] + (b.upper[i] - b.lower[i]) * rng.random::<f64>())
+    }
+}
+
+/// The Euclidean space of a box, for planners, samplers and tests that need a
+/// state space and nothing else.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoxSpace<const N: usize>(pub Bounds<N>);
+
+impl<const N: usize> StateSpace<N> for BoxSpace<N> {
+    fn bounds(&self) -> &Bounds<N> {
+        &self.0
     }
 }

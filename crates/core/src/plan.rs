@@ -1,14 +1,19 @@
-//! What a planner is asked, what it answers, and how it fails.
+//! What a planner is asked, what it answers, and how it fails (OMPL's
+//! `ProblemDefinition`, `PlannerTerminationCondition` and `Planner::solve`).
 
 use std::time::{Duration, Instant};
 
-use fieldtree_collision::{ValidityChecker, vector};
 use rand::Rng;
 
+use crate::space::StateSpace;
+use crate::validity::PointValidity;
+use crate::vector;
+
 /// A start and a goal in a world.
-#[derive(Debug, Clone, Copy)]
-pub struct Problem<'w, const N: usize, W> {
-    /// Answers validity, clearance and repulsion.
+#[derive(Debug)]
+pub struct Problem<'w, const N: usize, W: ?Sized> {
+    /// The world: its state space and whatever validity, clearance or field
+    /// queries the planner's bounds ask for.
     pub checker: &'w W,
     /// Where the path starts.
     pub start: [f64; N],
@@ -16,7 +21,15 @@ pub struct Problem<'w, const N: usize, W> {
     pub goal: [f64; N],
 }
 
-impl<'w, const N: usize, W: ValidityChecker<N>> Problem<'w, N, W> {
+impl<const N: usize, W: ?Sized> Clone for Problem<'_, N, W> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<const N: usize, W: ?Sized> Copy for Problem<'_, N, W> {}
+
+impl<'w, const N: usize, W: ?Sized> Problem<'w, N, W> {
     /// A problem; [`Problem::check`] validates it (every planner calls that first).
     pub fn new(checker: &'w W, start: [f64; N], goal: [f64; N]) -> Self {
         Self {
@@ -25,7 +38,9 @@ impl<'w, const N: usize, W: ValidityChecker<N>> Problem<'w, N, W> {
             goal,
         }
     }
+}
 
+impl<const N: usize, W: StateSpace<N> + PointValidity<N> + ?Sized> Problem<'_, N, W> {
     /// Whether start and goal are finite, in bounds and collision-free.
     ///
     /// # Errors
@@ -79,13 +94,15 @@ impl Budget {
 }
 
 /// Tracks a [`Budget`] during a search.
-pub(crate) struct Clock {
+#[derive(Debug, Clone, Copy)]
+pub struct Clock {
     started: Instant,
     deadline: Option<Instant>,
 }
 
 impl Clock {
-    pub(crate) fn start(budget: &Budget) -> Self {
+    /// Starts the clock of `budget`.
+    pub fn start(budget: &Budget) -> Self {
         let started = Instant::now();
         Self {
             started,
@@ -96,11 +113,12 @@ impl Clock {
     /// Whether the time limit has passed; reads the clock only every 64
     /// iterations, since `Instant::now` costs as much as a collision check.
     #[inline]
-    pub(crate) fn expired(&self, iteration: usize) -> bool {
+    pub fn expired(&self, iteration: usize) -> bool {
         iteration.is_multiple_of(64) && self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
-    pub(crate) fn elapsed(&self) -> Duration {
+    /// Time since [`Clock::start`].
+    pub fn elapsed(&self) -> Duration {
         self.started.elapsed()
     }
 }
@@ -288,19 +306,20 @@ impl<const N: usize> PlanError<N> {
     }
 }
 
-/// A motion planner.
+/// A motion planner for worlds of type `W`.
 ///
-/// Generic over the checker and the RNG so the hot loop has no virtual calls;
-/// every random draw comes from `rng`, so a seed fixes the result.
-pub trait Planner<const N: usize> {
-    /// A short name for reports (`rrt`, `apf`, `rrt_apf`).
-    fn name(&self) -> &'static str;
-
+/// An implementation names in its bounds on `W` exactly the seams it uses
+/// (RRT: state space, point and motion validity; RRT+APF also
+/// [`PotentialField`](crate::PotentialField)), so a world that cannot
+/// answer a question simply does not get that planner. Generic over the world
+/// and the RNG so the hot loop has no virtual calls; every random draw comes
+/// from `rng`, so a seed fixes the result.
+pub trait Planner<const N: usize, W: ?Sized> {
     /// Plans from `problem.start` to `problem.goal`.
     ///
     /// # Errors
     /// A [`PlanError`] saying what happened; never a path that misses the goal.
-    fn solve<W: ValidityChecker<N>, R: Rng + ?Sized>(
+    fn solve<R: Rng + ?Sized>(
         &self,
         problem: &Problem<'_, N, W>,
         rng: &mut R,
@@ -321,7 +340,7 @@ pub struct ParamError {
 }
 
 /// Checks that a parameter is finite and positive.
-pub(crate) fn positive(field: &'static str, value: f64) -> Result<(), ParamError> {
+pub fn positive(field: &'static str, value: f64) -> Result<(), ParamError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -334,7 +353,7 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<(), ParamError
 }
 
 /// Checks that a parameter is finite and not negative.
-pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<(), ParamError> {
+pub fn non_negative(field: &'static str, value: f64) -> Result<(), ParamError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
@@ -347,7 +366,7 @@ pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<(), ParamE
 }
 
 /// Checks that a parameter is a probability.
-pub(crate) fn probability(field: &'static str, value: f64) -> Result<(), ParamError> {
+pub fn probability(field: &'static str, value: f64) -> Result<(), ParamError> {
     if (0.0..=1.0).contains(&value) {
         Ok(())
     } else {
