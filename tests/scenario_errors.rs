@@ -1,7 +1,7 @@
 //! Bad scenario input: each gets an error naming the file, the field and the
 //! value, never a panic.
 
-use fieldtree::Scenario;
+use fieldtree::scenario::Scenario;
 use fieldtree_integration::configs_dir;
 use std::path::Path;
 
@@ -64,10 +64,186 @@ fn wrong_types() {
 fn unknown_planner() {
     expect(
         &env_a().replace(
-            "algorithms = [\"rrt\", \"apf\", \"rrt_apf\"]",
-            "algorithms = [\"rrt\", \"prm\"]",
+            "planners = [\"rrt\", \"apf\", \"rrt_apf\"]",
+            "planners = [\"rrt\", \"prm\"]",
         ),
-        &["prm", "rrt_apf"],
+        &["scenario.planners = \"prm\"", "unknown planner", "rrt_apf"],
+    );
+}
+
+#[test]
+fn a_planner_listed_twice() {
+    expect(
+        &env_a().replace(
+            "planners = [\"rrt\", \"apf\", \"rrt_apf\"]",
+            "planners = [\"rrt\", \"rrt\"]",
+        ),
+        &["scenario.planners", "`rrt` is listed twice"],
+    );
+}
+
+#[test]
+fn unknown_parameter_in_a_planners_table() {
+    expect(
+        &env_a().replace(
+            "reselect_attempts = 2",
+            "reselect_attempts = 2\nreselect_atempts = 3",
+        ),
+        &["planners.rrt_apf", "reselect_atempts"],
+    );
+    expect(
+        &env_a().replace(
+            "[planners.apf]",
+            "[planners.rrt]\nstep = 1.0\n\n[planners.apf]",
+        ),
+        &["planners.rrt", "step"],
+    );
+}
+
+#[test]
+fn a_table_for_a_planner_that_is_not_run() {
+    expect(
+        &env_a().replace(
+            "planners = [\"rrt\", \"apf\", \"rrt_apf\"]",
+            "planners = [\"rrt\", \"rrt_apf\"]",
+        ),
+        &[
+            "planners.apf",
+            "no planner of this name in scenario.planners",
+        ],
+    );
+}
+
+#[test]
+fn a_variant_overriding_a_field_that_does_not_exist() {
+    expect(
+        &env_a().replace(
+            "[variants.override.planners.apf]\nrepulsion = \"centre\"",
+            "[variants.override.planners.apf]\nrepulsoin = \"centre\"",
+        ),
+        &[
+            "variants[0].override.planners.apf.repulsoin",
+            "no such field",
+        ],
+    );
+    expect(
+        &env_a().replace("name = \"paper_literal\"", "name = \"../evil\""),
+        &["variants[0].name", "identifier"],
+    );
+}
+
+#[test]
+fn a_variant_with_a_bad_value_names_the_variant() {
+    expect(
+        &env_a().replace(
+            "[variants.override.planners.apf]\nrepulsion = \"centre\"",
+            "[variants.override.planners.apf]\nrepulsion = \"centre\"\nstep = -1.0",
+        ),
+        &["planners.apf.step = -1", "in variant paper_literal"],
+    );
+    expect(
+        &env_a().replace(
+            "[variants.override.planners.apf]\nrepulsion = \"centre\"",
+            "[variants.override.planners.apf]\nrepulsion = \"center\"",
+        ),
+        &["planners.apf (in variant paper_literal)", "center"],
+    );
+}
+
+#[test]
+fn a_claim_about_a_variant_that_does_not_exist() {
+    expect(
+        &env_a().replacen(
+            "planner = \"rrt_apf\"\nbaseline",
+            "planner = \"rrt_apf@literal\"\nbaseline",
+            1,
+        ),
+        &["paper.claims[0]", "rrt_apf@literal", "variant"],
+    );
+}
+
+#[test]
+fn world_kinds() {
+    expect(
+        &env_a().replace("kind = \"plane\"", "kind = \"sphere\""),
+        &["world.kind = \"sphere\"", "unknown world kind"],
+    );
+    expect(
+        &env_a().replace("kind = \"plane\"\n", ""),
+        &["world.kind", "missing"],
+    );
+    // A 2-D map read as a 3-D space: its bounds have two coordinates.
+    expect(
+        &env_a().replace("kind = \"plane\"", "kind = \"space\""),
+        &["world"],
+    );
+}
+
+/// An arm scenario: the robot file must exist, and until the arm checker
+/// lands the kind says it is not built.
+#[test]
+fn arm_worlds() {
+    let arm = |robot: &str| {
+        format!(
+            r#"
+[scenario]
+name = "arm"
+title = "an arm"
+planners = ["rrt"]
+runs = 1
+[units]
+length = "rad"
+field_unit = 1.0
+[problem]
+start = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+goal = [0.5, 0.0, 0.0, 0.0, 0.0, 0.0]
+[parameters]
+step_size = 0.1
+max_iter = 100
+goal_sample_rate = 0.1
+goal_region = 0.1
+k_att = 1.0
+k_rep = 1.0
+influence_dist = 0.1
+[metrics]
+inflection_min_turn_deg = 15.0
+[world]
+kind = "arm"
+robot = "{robot}"
+"#
+        )
+    };
+    let file = configs_dir().join("arm.toml");
+    let error = |text: &str| Scenario::from_toml(text, &file).unwrap_err().to_string();
+    let e = error(&arm("../robots/no_such_robot.urdf"));
+    assert!(
+        e.contains("world.robot = \"../robots/no_such_robot.urdf\": no such file"),
+        "{e}"
+    );
+    let e = error(&arm("../robots/jaka_c5.urdf"));
+    assert!(
+        e.contains("world.kind = \"arm\"") && e.contains("not built yet"),
+        "{e}"
+    );
+}
+
+#[test]
+fn coordinates_of_the_wrong_count_or_type() {
+    let a = env_a();
+    expect(
+        &a.replace("start = [50.0, 50.0]", "start = [50.0, 50.0, 0.0]"),
+        &[
+            "problem.start = [50.0, 50.0, 0.0]",
+            "expected 2 coordinates, found 3",
+        ],
+    );
+    expect(
+        &a.replace("goal = [950.0, 950.0]", "goal = [950.0]"),
+        &["problem.goal", "expected 2 coordinates, found 1"],
+    );
+    expect(
+        &a.replace("start = [50.0, 50.0]", "start = [50.0, \"oops\"]"),
+        &["start", "oops"],
     );
 }
 
@@ -106,11 +282,21 @@ fn negative_zero_nan_and_infinite_numbers() {
             "field_unit = 0.0",
             "units.field_unit = 0",
         ),
-        ("step = 0.02", "step = -0.02", "apf.step = -0.02"),
+        ("step = 0.02", "step = -0.02", "planners.apf.step = -0.02"),
         (
             "too_close = 0.25",
             "too_close = nan",
-            "rrt_apf.too_close = NaN",
+            "planners.rrt_apf.too_close = NaN",
+        ),
+        (
+            "stall_fraction = 0.1",
+            "stall_fraction = 5",
+            "planners.apf.stall_fraction = 5",
+        ),
+        (
+            "step_size = 0.5",
+            "step_size = 1e308",
+            "parameters.step_size = 1e308: times units.field_unit = 100 is not a finite length",
         ),
     ] {
         let text = a.replacen(from, to, 1);

@@ -7,37 +7,28 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use fieldtree::planners::PlanError;
-use fieldtree::{Algorithm, Claim, Metric, RunRecord};
+use fieldtree::scenario::{Case, Claim, Metric, ScenarioResults, Subject};
 
 use crate::figures;
-use crate::reproduce::ScenarioResults;
 use crate::stats::{Summary, welch_t, wilson_interval};
 
 /// Marks a report line that holds a measured time.
 pub const TIMING: &str = "<!-- timing -->";
 
-fn outcome_name(run: &RunRecord) -> &'static str {
-    match &run.outcome {
-        Ok(_) => "ok",
-        Err(PlanError::LocalMinimum { .. }) => "local_minimum",
-        Err(PlanError::Oscillation { .. }) => "oscillation",
-        Err(PlanError::StepCollides { .. }) => "step_collides",
-        Err(PlanError::IterationsExhausted { .. }) => "iterations_exhausted",
-        Err(PlanError::TimeExhausted { .. }) => "time_exhausted",
-        Err(_) => "invalid_input",
-    }
-}
-
-fn summary(r: &ScenarioResults, alg: Algorithm, metric: Metric) -> Option<Summary> {
-    let values: Vec<f64> = r.of(alg).filter_map(|run| metric.of(run)).collect();
+fn summary(r: &ScenarioResults, subject: &Subject, metric: Metric) -> Option<Summary> {
+    let values: Vec<f64> = r.of(subject).filter_map(|run| run.metric(metric)).collect();
     Summary::of(&values)
 }
 
-fn successes(r: &ScenarioResults, alg: Algorithm) -> (usize, usize) {
-    let total = r.of(alg).count();
-    let ok = r.of(alg).filter(|run| run.outcome.is_ok()).count();
+fn successes(r: &ScenarioResults, subject: &Subject) -> (usize, usize) {
+    let total = r.of(subject).count();
+    let ok = r.of(subject).filter(|run| run.trace.is_ok()).count();
     (ok, total)
+}
+
+/// `ok` over `n` as a whole percentage; 0 % for no runs (never NaN).
+fn percent(ok: usize, n: usize) -> f64 {
+    ok as f64 / n.max(1) as f64 * 100.0
 }
 
 /// Decimal places a metric is shown with.
@@ -69,7 +60,7 @@ fn show(s: Option<Summary>, metric: Metric) -> String {
 /// The raw per-run data, one row per run, timing last.
 pub fn csv(results: &[ScenarioResults]) -> String {
     let mut out = String::from(
-        "scenario,algorithm,seed,success,outcome,path_length,iterations,inflection_points,\
+        "scenario,variant,algorithm,seed,success,outcome,path_length,iterations,inflection_points,\
          curvature_variation,min_clearance,redundant_node_ratio,tree_size,path_nodes,\
          collision_checks,reselections,running_time_s\n",
     );
@@ -77,18 +68,16 @@ pub fn csv(results: &[ScenarioResults]) -> String {
         for run in &r.runs {
             let m = run.metrics.as_ref();
             let opt = |v: Option<String>| v.unwrap_or_default();
-            let stats = match &run.outcome {
-                Ok(s) => Some(s.stats),
-                Err(e) => e.stats().copied(),
-            };
+            let stats = run.trace.stats();
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.9}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.9}",
                 r.scenario.name(),
-                run.algorithm.name(),
+                run.subject.variant.as_deref().unwrap_or(""),
+                run.subject.planner,
                 run.seed,
-                run.outcome.is_ok(),
-                outcome_name(run),
+                run.trace.is_ok(),
+                run.trace.outcome_name(),
                 opt(m.map(|m| format!("{:.6}", m.length))),
                 run.iterations,
                 opt(m.map(|m| m.inflection_points.to_string())),
@@ -98,7 +87,7 @@ pub fn csv(results: &[ScenarioResults]) -> String {
                 opt(m.map(|m| format!("{:.6}", m.min_clearance))),
                 opt(m.map(|m| format!("{:.6}", m.redundant_node_ratio))),
                 opt(m.map(|m| m.tree_size.to_string())),
-                opt(run.outcome.as_ref().ok().map(|s| s.path.len().to_string())),
+                opt(run.trace.path_nodes().map(|n| n.to_string())),
                 opt(stats.map(|s| s.collision_checks.to_string())),
                 opt(stats.map(|s| s.reselections.to_string())),
                 run.seconds,
@@ -111,15 +100,17 @@ pub fn csv(results: &[ScenarioResults]) -> String {
 /// A few lines per scenario for the terminal.
 pub fn console_summary(r: &ScenarioResults) -> String {
     let mut out = format!("{}:", r.scenario.name());
-    for &alg in &r.scenario.spec.scenario.algorithms {
-        let (ok, n) = successes(r, alg);
-        let len =
-            summary(r, alg, Metric::PathLength).map_or("—".into(), |s| format!("{:.0}", s.mean));
-        let _ = write!(
-            out,
-            "\n  {:8} success {ok}/{n}, mean path length {len}",
-            alg.name()
-        );
+    for case in &r.scenario.cases {
+        for subject in case.subjects() {
+            let (ok, n) = successes(r, &subject);
+            let len = summary(r, &subject, Metric::PathLength)
+                .map_or("—".into(), |s| format!("{:.0}", s.mean));
+            let _ = write!(
+                out,
+                "\n  {:8} success {ok}/{n}, mean path length {len}",
+                subject.to_string()
+            );
+        }
     }
     out
 }
@@ -149,31 +140,56 @@ struct Judged {
     timing: bool,
 }
 
+impl Judged {
+    fn not_comparable(why: String, timing: bool) -> Self {
+        Self {
+            ours: "—".into(),
+            verdict: format!("not comparable: {why}"),
+            timing,
+        }
+    }
+}
+
+/// Why a subject's runs cannot be judged, if they cannot.
+fn unjudgeable(r: &ScenarioResults, subject: &Subject, metric: Option<Metric>) -> Option<String> {
+    let label = r.scenario.label(subject);
+    if !r.ran(subject) {
+        return Some(format!("{label} was not run"));
+    }
+    match metric {
+        Some(m) if summary(r, subject, m).is_none() => Some(format!("{label} never succeeded")),
+        _ => None,
+    }
+}
+
 fn judge(r: &ScenarioResults, claim: &Claim) -> Judged {
     match claim {
         Claim::Relative {
             metric,
-            algorithm,
+            planner,
             baseline,
             percent,
             ..
         } => {
             let timing = *metric == Metric::RunningTime;
-            let (Some(a), Some(b)) = (
-                summary(r, *algorithm, *metric),
-                summary(r, *baseline, *metric),
-            ) else {
-                let missing = if summary(r, *algorithm, *metric).is_none() {
-                    algorithm
-                } else {
-                    baseline
-                };
-                return Judged {
-                    ours: "—".into(),
-                    verdict: format!("not comparable: {} never succeeded", missing.paper_name()),
-                    timing,
-                };
+            for subject in [planner, baseline] {
+                if let Some(why) = unjudgeable(r, subject, Some(*metric)) {
+                    return Judged::not_comparable(why, timing);
+                }
+            }
+            let (Some(a), Some(b)) = (summary(r, planner, *metric), summary(r, baseline, *metric))
+            else {
+                unreachable!("both sides were checked above");
             };
+            if b.mean == 0.0 {
+                return Judged::not_comparable(
+                    format!(
+                        "{}'s mean is zero, so no relative change exists",
+                        r.scenario.label(baseline)
+                    ),
+                    timing,
+                );
+            }
             let change = (a.mean - b.mean) / b.mean * 100.0;
             let ours = format!("{change:+.1} %");
             let Some(t) = welch_t(&a, &b) else {
@@ -203,12 +219,15 @@ fn judge(r: &ScenarioResults, claim: &Claim) -> Judged {
             }
         }
         Claim::SuccessRate {
-            algorithm,
+            planner,
             percent,
             runs,
             ..
         } => {
-            let (ok, n) = successes(r, *algorithm);
+            if let Some(why) = unjudgeable(r, planner, None) {
+                return Judged::not_comparable(why, false);
+            }
+            let (ok, n) = successes(r, planner);
             let rate = ok as f64 / n.max(1) as f64;
             let k = (percent / 100.0 * *runs as f64).round() as usize;
             let (lo, hi) = wilson_interval(k, *runs);
@@ -233,40 +252,31 @@ fn judge(r: &ScenarioResults, claim: &Claim) -> Judged {
         }
         Claim::Value {
             metric,
-            algorithm,
+            planner,
             value,
             ..
         } => {
             let timing = *metric == Metric::RunningTime;
-            match summary(r, *algorithm, *metric) {
-                None => Judged {
-                    ours: "—".into(),
-                    verdict: format!("not comparable: {} never succeeded", algorithm.paper_name()),
-                    timing,
+            if let Some(why) = unjudgeable(r, planner, Some(*metric)) {
+                return Judged::not_comparable(why, timing);
+            }
+            let s = summary(r, planner, *metric).expect("checked above");
+            let d = decimals(*metric);
+            let inside = *value >= s.p05 && *value <= s.p95;
+            Judged {
+                ours: format!(
+                    "median {:.d$} (5–95 %: {:.d$}–{:.d$})",
+                    s.median, s.p05, s.p95
+                ),
+                verdict: if inside {
+                    "holds: within our 5–95 % range".into()
+                } else {
+                    "does not hold: outside our 5–95 % range".into()
                 },
-                Some(s) => {
-                    let d = decimals(*metric);
-                    let inside = *value >= s.p05 && *value <= s.p95;
-                    Judged {
-                        ours: format!(
-                            "median {:.d$} (5–95 %: {:.d$}–{:.d$})",
-                            s.median, s.p05, s.p95
-                        ),
-                        verdict: if inside {
-                            "holds: within our 5–95 % range".into()
-                        } else {
-                            "does not hold: outside our 5–95 % range".into()
-                        },
-                        timing,
-                    }
-                }
+                timing,
             }
         }
-        Claim::NotComparable { reason, .. } => Judged {
-            ours: "—".into(),
-            verdict: format!("not comparable: {reason}"),
-            timing: false,
-        },
+        Claim::NotComparable { reason, .. } => Judged::not_comparable(reason.clone(), false),
     }
 }
 
@@ -284,11 +294,90 @@ fn claim_text(claim: &Claim) -> (&str, String) {
     }
 }
 
+/// The table of every metric, the running times and the failures of one case.
+fn metrics_tables(out: &mut String, r: &ScenarioResults, case: &Case, unit: &str) {
+    let _ = writeln!(
+        out,
+        "Mean ± standard deviation (median) over successful runs; lengths in {unit}.\n"
+    );
+    let mut header = String::from("| Algorithm | Success |");
+    let mut rule = String::from("|---|---|");
+    let shown: Vec<Metric> = Metric::ALL
+        .iter()
+        .copied()
+        .filter(|m| *m != Metric::RunningTime)
+        .collect();
+    for m in &shown {
+        let _ = write!(header, " {} |", m.label());
+        rule.push_str("---|");
+    }
+    let _ = writeln!(out, "{header}\n{rule}");
+    let subjects: Vec<Subject> = case.subjects().collect();
+    for subject in &subjects {
+        let (ok, n) = successes(r, subject);
+        let mut line = format!(
+            "| {} | {:.0} % ({ok}/{n}) |",
+            r.scenario.label(subject),
+            percent(ok, n)
+        );
+        for &m in &shown {
+            let _ = write!(line, " {} |", show(summary(r, subject, m), m));
+        }
+        let _ = writeln!(out, "{line}");
+    }
+    let _ = writeln!(
+        out,
+        "\n| Algorithm | Running time, mean ± sd (median) |\n|---|---|"
+    );
+    for subject in &subjects {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {TIMING}",
+            r.scenario.label(subject),
+            show(
+                summary(r, subject, Metric::RunningTime),
+                Metric::RunningTime
+            )
+        );
+    }
+    let mut failures: BTreeMap<(usize, &str), usize> = BTreeMap::new();
+    for (order, subject) in subjects.iter().enumerate() {
+        for run in r.of(subject).filter(|run| !run.trace.is_ok()) {
+            *failures
+                .entry((order, run.trace.outcome_name()))
+                .or_default() += 1;
+        }
+    }
+    if !failures.is_empty() {
+        let list: Vec<String> = failures
+            .iter()
+            .map(|((order, kind), count)| {
+                format!("{} {kind} × {count}", r.scenario.label(&subjects[*order]))
+            })
+            .collect();
+        let _ = writeln!(out, "\nFailures: {}.", list.join("; "));
+    }
+    out.push('\n');
+}
+
+fn figure_links(out: &mut String, r: &ScenarioResults, case: &Case) {
+    let name = r.scenario.name();
+    for subject in case.subjects() {
+        if let Some(file) = figures::run_figure_file(r, &subject) {
+            let _ = writeln!(
+                out,
+                "![{} in {name}](figures/{file})\n",
+                r.scenario.label(&subject),
+            );
+        }
+    }
+}
+
 fn scenario_section(out: &mut String, r: &ScenarioResults) {
     let spec = &r.scenario.spec;
     let meta = &spec.scenario;
     let unit = &spec.units.length;
-    let algorithms = &meta.algorithms;
+    let base = r.scenario.base();
     let _ = writeln!(out, "## {}: {}\n", meta.name, meta.title);
     let _ = writeln!(
         out,
@@ -316,48 +405,48 @@ fn scenario_section(out: &mut String, r: &ScenarioResults) {
             "| Algorithm | Paper: path length ({unit}) | Ours: path length ({unit}) | Paper: iterations | Ours: iterations | Ours: success |\n|---|---|---|---|---|---|"
         );
         for row in &paper.rows {
-            let (ok, n) = successes(r, row.algorithm);
+            let (ok, n) = successes(r, &row.planner);
             let _ = writeln!(
                 out,
                 "| {} | {:.0} | {} | {:.0} | {} | {:.0} % ({ok}/{n}) |",
-                row.algorithm.paper_name(),
+                r.scenario.label(&row.planner),
                 row.path_length,
                 show(
-                    summary(r, row.algorithm, Metric::PathLength),
+                    summary(r, &row.planner, Metric::PathLength),
                     Metric::PathLength
                 ),
                 row.iterations,
                 show(
-                    summary(r, row.algorithm, Metric::Iterations),
+                    summary(r, &row.planner, Metric::Iterations),
                     Metric::Iterations
                 ),
-                ok as f64 / n.max(1) as f64 * 100.0,
+                percent(ok, n),
             );
         }
-        let reference = paper.rows.first().map(|row| row.algorithm);
-        if let Some(reference) = reference {
-            let paper_ref = paper.rows[0].running_time_s;
+        if let Some(first) = paper.rows.first() {
+            let reference = &first.planner;
+            let paper_ref = first.running_time_s;
             let ours_ref = summary(r, reference, Metric::RunningTime);
             let _ = writeln!(
                 out,
                 "\nRunning time, compared as a ratio to {} within each source (the paper's Python seconds and ours are not comparable):\n",
-                reference.paper_name()
+                r.scenario.label(reference)
             );
             let _ = writeln!(
                 out,
                 "| Algorithm | Paper: time (s) | Paper: ratio to {0} | Ours: time | Ours: ratio to {0} |\n|---|---|---|---|---|",
-                reference.paper_name()
+                r.scenario.label(reference)
             );
             for row in &paper.rows {
-                let ours = summary(r, row.algorithm, Metric::RunningTime);
+                let ours = summary(r, &row.planner, Metric::RunningTime);
                 let ratio = match (ours, ours_ref) {
-                    (Some(a), Some(b)) => format!("{:.2}", a.mean / b.mean),
+                    (Some(a), Some(b)) if b.mean > 0.0 => format!("{:.2}", a.mean / b.mean),
                     _ => "—".into(),
                 };
                 let _ = writeln!(
                     out,
                     "| {} | {:.4} | {:.2} | {} | {ratio} | {TIMING}",
-                    row.algorithm.paper_name(),
+                    r.scenario.label(&row.planner),
                     row.running_time_s,
                     row.running_time_s / paper_ref,
                     show(ours, Metric::RunningTime),
@@ -367,64 +456,8 @@ fn scenario_section(out: &mut String, r: &ScenarioResults) {
         out.push('\n');
     }
 
-    let _ = writeln!(
-        out,
-        "### Every metric, ours\n\nMean ± standard deviation (median) over successful runs; lengths in {unit}.\n"
-    );
-    let mut header = String::from("| Algorithm | Success |");
-    let mut rule = String::from("|---|---|");
-    let shown: Vec<Metric> = Metric::ALL
-        .iter()
-        .copied()
-        .filter(|m| *m != Metric::RunningTime)
-        .collect();
-    for m in &shown {
-        let _ = write!(header, " {} |", m.label());
-        rule.push_str("---|");
-    }
-    let _ = writeln!(out, "{header}\n{rule}");
-    for &alg in algorithms {
-        let (ok, n) = successes(r, alg);
-        let mut line = format!(
-            "| {} | {:.0} % ({ok}/{n}) |",
-            alg.paper_name(),
-            ok as f64 / n.max(1) as f64 * 100.0
-        );
-        for &m in &shown {
-            let _ = write!(line, " {} |", show(summary(r, alg, m), m));
-        }
-        let _ = writeln!(out, "{line}");
-    }
-    let _ = writeln!(
-        out,
-        "\n| Algorithm | Running time, mean ± sd (median) |\n|---|---|"
-    );
-    for &alg in algorithms {
-        let _ = writeln!(
-            out,
-            "| {} | {} | {TIMING}",
-            alg.paper_name(),
-            show(summary(r, alg, Metric::RunningTime), Metric::RunningTime)
-        );
-    }
-    let mut failures: BTreeMap<(usize, &str), usize> = BTreeMap::new();
-    for run in r.runs.iter().filter(|run| run.outcome.is_err()) {
-        let order = algorithms
-            .iter()
-            .position(|a| *a == run.algorithm)
-            .unwrap_or(0);
-        *failures.entry((order, outcome_name(run))).or_default() += 1;
-    }
-    if !failures.is_empty() {
-        let list: Vec<String> = failures
-            .iter()
-            .map(|((order, kind), count)| {
-                format!("{} {kind} × {count}", algorithms[*order].paper_name())
-            })
-            .collect();
-        let _ = writeln!(out, "\nFailures: {}.", list.join("; "));
-    }
-    out.push('\n');
+    let _ = writeln!(out, "### Every metric, ours\n");
+    metrics_tables(out, r, base, unit);
 
     if let Some(paper) = &spec.paper
         && !paper.claims.is_empty()
@@ -451,20 +484,19 @@ fn scenario_section(out: &mut String, r: &ScenarioResults) {
     }
 
     let _ = writeln!(out, "### Figures\n");
-    let name = r.scenario.name();
-    let _ = writeln!(
-        out,
-        "![{}](figures/{})\n",
-        meta.title,
-        figures::environment_file(name)
-    );
-    for &alg in algorithms {
-        let _ = writeln!(
-            out,
-            "![{} in {name}](figures/{})\n",
-            alg.paper_name(),
-            figures::algorithm_file(name, alg)
-        );
+    if let Some(file) = figures::environment_file(r) {
+        let _ = writeln!(out, "![{}](figures/{file})\n", meta.title);
+    }
+    figure_links(out, r, base);
+
+    for case in &r.scenario.cases[1..] {
+        let variant = case.variant.as_deref().unwrap_or_default();
+        let _ = writeln!(out, "### Variant `{variant}`: {}\n", case.title);
+        if !case.note.is_empty() {
+            let _ = writeln!(out, "{}\n", case.note);
+        }
+        metrics_tables(out, r, case, unit);
+        figure_links(out, r, case);
     }
 }
 

@@ -6,9 +6,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use clap::Args;
-use fieldtree::{Algorithm, RunRecord, Scenario};
+use fieldtree::scenario::{Scenario, ScenarioResults, run_all, run_count};
 use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 
 use crate::{figures, output, repo_root, report};
 
@@ -30,20 +29,6 @@ pub struct Options {
     /// Folder of scenario files [default: configs/].
     #[arg(long, value_name = "DIR")]
     pub configs: Option<PathBuf>,
-}
-
-/// One scenario and its runs, ordered by algorithm (as the scenario lists
-/// them) and then seed, whatever order they finished in.
-pub struct ScenarioResults {
-    pub scenario: Scenario,
-    pub runs: Vec<RunRecord>,
-}
-
-impl ScenarioResults {
-    /// The runs of one algorithm.
-    pub fn of(&self, algorithm: Algorithm) -> impl Iterator<Item = &RunRecord> {
-        self.runs.iter().filter(move |r| r.algorithm == algorithm)
-    }
 }
 
 /// Scenario files in `dir`, sorted by name so reports are stable.
@@ -123,7 +108,7 @@ pub fn run(options: &Options) -> Result<(), String> {
         {
             Ok(s) if options.only.is_empty() || options.only.iter().any(|n| n == s.name()) => {
                 scenarios.push(match runs_override {
-                    Some(n) => s.with_runs(n),
+                    Some(n) => s.with_runs(n)?,
                     None => s,
                 });
             }
@@ -143,62 +128,16 @@ pub fn run(options: &Options) -> Result<(), String> {
         eprintln!("error: {e}");
     }
 
-    // Interleave algorithms seed by seed so that, with every core busy, no
-    // algorithm runs on a quieter machine than another.
-    let jobs: Vec<(usize, Algorithm, u64)> = scenarios
-        .iter()
-        .enumerate()
-        .flat_map(|(i, s)| {
-            s.seeds().flat_map(move |seed| {
-                s.spec
-                    .scenario
-                    .algorithms
-                    .iter()
-                    .map(move |&a| (i, a, seed))
-            })
-        })
-        .collect();
-    let progress = Progress::new(jobs.len());
+    let progress = Progress::new(run_count(&scenarios));
     let started = std::time::Instant::now();
-    let mut records: Vec<(usize, RunRecord)> = jobs
-        .par_iter()
-        .map(|&(i, alg, seed)| {
-            let r = scenarios[i].run(alg, seed);
-            progress.tick();
-            (i, r)
-        })
-        .collect();
+    let results = run_all(scenarios, || progress.tick());
     progress.finish();
     let wall = started.elapsed();
-
-    let mut results: Vec<ScenarioResults> = scenarios
-        .into_iter()
-        .map(|scenario| ScenarioResults {
-            scenario,
-            runs: Vec::new(),
-        })
-        .collect();
-    records.sort_by_key(|(i, r)| {
-        let order = results[*i]
-            .scenario
-            .spec
-            .scenario
-            .algorithms
-            .iter()
-            .position(|a| *a == r.algorithm);
-        (*i, order, r.seed)
-    });
-    for (i, r) in records {
-        results[i].runs.push(r);
-    }
+    let total: usize = results.iter().map(|r| r.runs.len()).sum();
     for r in &results {
         eprintln!("{}", report::console_summary(r));
     }
-    eprintln!(
-        "reproduce: {} runs in {:.1} s",
-        jobs.len(),
-        wall.as_secs_f64()
-    );
+    eprintln!("reproduce: {} runs in {:.1} s", total, wall.as_secs_f64());
 
     if !errors.is_empty() {
         return Err(format!(

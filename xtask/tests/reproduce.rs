@@ -75,6 +75,7 @@ fn the_same_seeds_give_the_same_report_and_data() {
         "env_a_environment.svg",
         "env_a_rrt_apf.svg",
         "env_b_rrt.svg",
+        "env_b_paper_literal_rrt_apf.svg",
     ] {
         assert_eq!(
             std::fs::read(a.join("figures").join(svg)).unwrap(),
@@ -83,8 +84,9 @@ fn the_same_seeds_give_the_same_report_and_data() {
         );
     }
     let csv = std::fs::read_to_string(a.join("data/runs.csv")).unwrap();
-    // 5 quick runs x 3 algorithms x 2 scenarios, plus the header.
-    assert_eq!(csv.lines().count(), 31);
+    // 5 quick runs x (3 base planners + 2 of the paper_literal variant)
+    // x 2 scenarios, plus the header.
+    assert_eq!(csv.lines().count(), 51);
     for dir in [a, b] {
         let _ = std::fs::remove_dir_all(dir);
     }

@@ -26,7 +26,10 @@ use rand_chacha::ChaCha8Rng;
 fn world(name: &str) -> World2 {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../configs/{name}.toml"));
     let doc: toml::Table = std::fs::read_to_string(path).unwrap().parse().unwrap();
-    let spec: WorldSpec2 = doc["world"].clone().try_into().unwrap();
+    let mut table = doc["world"].as_table().unwrap().clone();
+    // `kind` is the scenario's world kind, not part of a 2-D world spec.
+    table.remove("kind");
+    let spec: WorldSpec2 = toml::Value::Table(table).try_into().unwrap();
     spec.build().unwrap()
 }
 

@@ -1,0 +1,51 @@
+//! Scenario files for fieldtree: one TOML file in `configs/` names a world,
+//! a start and goal, the paper's parameters, the planners to compare, the
+//! variants to run beside them and the paper's claims to check.
+//!
+//! - **Schema and validation** ([`ScenarioFile`], [`Scenario::load`]): every
+//!   bad value is reported with the file, the field and the value.
+//! - **World kinds** ([`WorldKind`]): `plane` (the paper's 2-D maps), `space`
+//!   (a point in 3-D among boxes and convex hulls) and `arm` (a robot from
+//!   robots/; its checker is not built yet, and says so).
+//! - **A planner registry** ([`Registry`]): a scenario names planners, each
+//!   with its own `[planners.<name>]` table; a user crate registers its own
+//!   [`PlannerEntry`] without editing this crate.
+//! - **Variants** (`[[variants]]`): overrides of the base file, run beside it.
+//! - **Claims as data** ([`Claim`]): the report is generic over them.
+//! - **The run loop** ([`run_all`]): one [`RunRecord`] per case, planner and
+//!   seed, each run seeding `ChaCha8Rng::seed_from_u64(seed)`.
+//!
+//! # Example
+//! ```
+//! use fieldtree_scenario::{Scenario, Trace};
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/env_a.toml");
+//! let scenario = Scenario::load(path).unwrap();
+//! let case = scenario.base();
+//! let rrt_apf = case.planners.iter().position(|p| p.name == "rrt_apf").unwrap();
+//! let run = case.run(rrt_apf, 7);
+//! let Trace::Plane(Ok(solution)) = &run.trace else { panic!("{:?}", run.trace.outcome_name()) };
+//! assert_eq!(solution.path.first(), Some(&[50.0, 50.0]));
+//! assert_eq!(solution.path.last(), Some(&[950.0, 950.0]));
+//! assert_eq!(case.run(rrt_apf, 7).metrics, run.metrics, "a seed fixes the run");
+//! ```
+#![warn(missing_docs)]
+
+mod claims;
+mod error;
+mod registry;
+mod run;
+mod scenario;
+mod schema;
+mod world;
+
+pub use claims::{Claim, Metric, PaperRow, PaperSpec, Subject};
+pub use error::{FieldIssue, ScenarioError};
+pub use registry::{
+    BuildContext, PlannerEntry, PointWorlds, Registry, ScenarioPlanner, SharedParams,
+};
+pub use run::{PathMetrics, RunRecord, ScenarioResults, Trace, run_all, run_count};
+pub use scenario::{Case, PlannerSlot, Scenario};
+pub use schema::{
+    MetricsSpec, PoseSpec, ProblemSpec, ScenarioFile, ScenarioMeta, Table1, UnitsSpec, VariantSpec,
+};
+pub use world::{ArmWorldSpec, BuiltWorld, WorldKind};

@@ -1,0 +1,310 @@
+//! Running a scenario: one record per (case, planner, seed), measured the
+//! same way for every planner.
+
+use std::time::Instant;
+
+use fieldtree_collision::{World2, World3};
+use fieldtree_core::{Budget, PlanError, Problem, SearchStats, Solution};
+use fieldtree_planners::metrics;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+use crate::claims::{Metric, Subject};
+use crate::registry::ScenarioPlanner;
+use crate::scenario::{Case, Scenario};
+use crate::world::BuiltWorld;
+
+/// What one run returned, in its world's dimension.
+#[derive(Debug, Clone)]
+pub enum Trace {
+    /// A 2-D run.
+    Plane(Result<Solution<2>, PlanError<2>>),
+    /// A 3-D run.
+    Space(Result<Solution<3>, PlanError<3>>),
+}
+
+/// The name of a [`PlanError`] variant, for data files and reports.
+fn error_name<const N: usize>(e: &PlanError<N>) -> &'static str {
+    match e {
+        PlanError::LocalMinimum { .. } => "local_minimum",
+        PlanError::Oscillation { .. } => "oscillation",
+        PlanError::StepCollides { .. } => "step_collides",
+        PlanError::IterationsExhausted { .. } => "iterations_exhausted",
+        PlanError::TimeExhausted { .. } => "time_exhausted",
+        _ => "invalid_input",
+    }
+}
+
+impl Trace {
+    /// Whether the run found a path.
+    pub fn is_ok(&self) -> bool {
+        match self {
+            Self::Plane(r) => r.is_ok(),
+            Self::Space(r) => r.is_ok(),
+        }
+    }
+
+    /// `ok`, or the failure's name (`local_minimum`, `iterations_exhausted`, …).
+    pub fn outcome_name(&self) -> &'static str {
+        match self {
+            Self::Plane(Ok(_)) | Self::Space(Ok(_)) => "ok",
+            Self::Plane(Err(e)) => error_name(e),
+            Self::Space(Err(e)) => error_name(e),
+        }
+    }
+
+    /// The search counters, when the search ran.
+    pub fn stats(&self) -> Option<SearchStats> {
+        match self {
+            Self::Plane(Ok(s)) => Some(s.stats),
+            Self::Space(Ok(s)) => Some(s.stats),
+            Self::Plane(Err(e)) => e.stats().copied(),
+            Self::Space(Err(e)) => e.stats().copied(),
+        }
+    }
+
+    /// Waypoints of the returned path, when there is one.
+    pub fn path_nodes(&self) -> Option<usize> {
+        match self {
+            Self::Plane(Ok(s)) => Some(s.path.len()),
+            Self::Space(Ok(s)) => Some(s.path.len()),
+            _ => None,
+        }
+    }
+
+    /// The 2-D result, if this is a 2-D run.
+    pub fn plane(&self) -> Option<&Result<Solution<2>, PlanError<2>>> {
+        match self {
+            Self::Plane(r) => Some(r),
+            Self::Space(_) => None,
+        }
+    }
+}
+
+/// The paper's path-quality measures for one path (see [`metrics`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathMetrics {
+    /// [`metrics::path_length`], world units.
+    pub length: f64,
+    /// [`metrics::inflection_points`] at the scenario's threshold.
+    pub inflection_points: usize,
+    /// [`metrics::curvature_variation`]; `None` for a path without corners.
+    pub curvature_variation: Option<f64>,
+    /// [`metrics::min_clearance`], world units.
+    pub min_clearance: f64,
+    /// [`metrics::redundant_node_ratio`].
+    pub redundant_node_ratio: f64,
+    /// Nodes in the search tree.
+    pub tree_size: usize,
+}
+
+/// The outcome of one planner run, with the paper's metrics when it succeeded.
+#[derive(Debug, Clone)]
+pub struct RunRecord {
+    /// Which planner of which case.
+    pub subject: Subject,
+    /// The seed of its RNG.
+    pub seed: u64,
+    /// The path and tree, or why there is none.
+    pub trace: Trace,
+    /// Iterations run (also for failures).
+    pub iterations: usize,
+    /// Wall-clock seconds inside the planner (also for failures).
+    pub seconds: f64,
+    /// Metrics of the returned path; `None` for a failure.
+    pub metrics: Option<PathMetrics>,
+}
+
+impl RunRecord {
+    /// This run's value of `metric`; `None` for a failed run or a path
+    /// without corners (curvature variation).
+    pub fn metric(&self, metric: Metric) -> Option<f64> {
+        let m = self.metrics.as_ref()?;
+        Some(match metric {
+            Metric::PathLength => m.length,
+            Metric::RunningTime => self.seconds,
+            Metric::Iterations => self.iterations as f64,
+            Metric::InflectionPoints => m.inflection_points as f64,
+            Metric::CurvatureVariation => m.curvature_variation?,
+            Metric::MinClearance => m.min_clearance,
+            Metric::RedundantNodeRatio => m.redundant_node_ratio,
+        })
+    }
+}
+
+fn measure<const N: usize, W: fieldtree_core::Clearance<N>>(
+    solution: &Solution<N>,
+    world: &W,
+    min_turn_deg: f64,
+) -> PathMetrics {
+    let path = &solution.path;
+    PathMetrics {
+        length: metrics::path_length(path),
+        inflection_points: metrics::inflection_points(path, min_turn_deg),
+        curvature_variation: metrics::curvature_variation(path),
+        min_clearance: metrics::min_clearance(path, world),
+        redundant_node_ratio: metrics::redundant_node_ratio(solution.tree.len(), path.len()),
+        tree_size: solution.tree.len(),
+    }
+}
+
+fn record<const N: usize>(
+    result: Result<Solution<N>, PlanError<N>>,
+    wall: f64,
+    measure: impl Fn(&Solution<N>) -> PathMetrics,
+) -> (
+    usize,
+    f64,
+    Option<PathMetrics>,
+    Result<Solution<N>, PlanError<N>>,
+) {
+    let (iterations, seconds) = match &result {
+        Ok(s) => (s.stats.iterations, s.elapsed.as_secs_f64()),
+        Err(e) => (e.stats().map_or(0, |s| s.iterations), wall),
+    };
+    let metrics = result.as_ref().ok().map(measure);
+    (iterations, seconds, metrics, result)
+}
+
+impl Case {
+    /// Runs `planner` once with `ChaCha8Rng::seed_from_u64(seed)` and measures its path.
+    pub fn run(&self, planner: usize, seed: u64) -> RunRecord {
+        let slot = &self.planners[planner];
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let started = Instant::now();
+        let turn = self.spec.metrics.inflection_min_turn_deg;
+        let (iterations, seconds, metrics, trace) = match &self.world {
+            BuiltWorld::Plane { world, start, goal } => {
+                let result = solve_plane(
+                    slot.planner.as_ref(),
+                    world,
+                    *start,
+                    *goal,
+                    &mut rng,
+                    &self.budget,
+                );
+                let (i, s, m, r) = record(result, started.elapsed().as_secs_f64(), |sol| {
+                    measure(sol, world, turn)
+                });
+                (i, s, m, Trace::Plane(r))
+            }
+            BuiltWorld::Space { world, start, goal } => {
+                let result = solve_space(
+                    slot.planner.as_ref(),
+                    world,
+                    *start,
+                    *goal,
+                    &mut rng,
+                    &self.budget,
+                );
+                let (i, s, m, r) = record(result, started.elapsed().as_secs_f64(), |sol| {
+                    measure(sol, world, turn)
+                });
+                (i, s, m, Trace::Space(r))
+            }
+        };
+        RunRecord {
+            subject: Subject {
+                planner: slot.name.clone(),
+                variant: self.variant.clone(),
+            },
+            seed,
+            trace,
+            iterations,
+            seconds,
+            metrics,
+        }
+    }
+}
+
+fn solve_plane(
+    planner: &dyn ScenarioPlanner,
+    world: &World2,
+    start: [f64; 2],
+    goal: [f64; 2],
+    rng: &mut ChaCha8Rng,
+    budget: &Budget,
+) -> Result<Solution<2>, PlanError<2>> {
+    planner
+        .plan_plane(&Problem::new(world, start, goal), rng, budget)
+        .expect("planner support is checked when the scenario is loaded")
+}
+
+fn solve_space(
+    planner: &dyn ScenarioPlanner,
+    world: &World3,
+    start: [f64; 3],
+    goal: [f64; 3],
+    rng: &mut ChaCha8Rng,
+    budget: &Budget,
+) -> Result<Solution<3>, PlanError<3>> {
+    planner
+        .plan_space(&Problem::new(world, start, goal), rng, budget)
+        .expect("planner support is checked when the scenario is loaded")
+}
+
+/// A scenario and its runs, ordered by case (base first), then planner (as
+/// the case lists them), then seed, whatever order they finished in.
+pub struct ScenarioResults {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its runs.
+    pub runs: Vec<RunRecord>,
+}
+
+impl ScenarioResults {
+    /// The runs of one subject.
+    pub fn of<'a>(&'a self, subject: &'a Subject) -> impl Iterator<Item = &'a RunRecord> + 'a {
+        self.runs.iter().filter(move |r| r.subject == *subject)
+    }
+
+    /// Whether `subject` was run at all.
+    pub fn ran(&self, subject: &Subject) -> bool {
+        self.of(subject).next().is_some()
+    }
+}
+
+/// Runs every case, planner and seed of `scenarios` on every core, the
+/// planners interleaved seed by seed so that no planner runs on a quieter
+/// machine than another; `tick` is called once per finished run.
+pub fn run_all(scenarios: Vec<Scenario>, tick: impl Fn() + Sync) -> Vec<ScenarioResults> {
+    let jobs: Vec<(usize, usize, usize, u64)> = scenarios
+        .iter()
+        .enumerate()
+        .flat_map(|(i, s)| {
+            s.cases.iter().enumerate().flat_map(move |(c, case)| {
+                s.seeds()
+                    .flat_map(move |seed| (0..case.planners.len()).map(move |p| (i, c, p, seed)))
+            })
+        })
+        .collect();
+    let mut records: Vec<((usize, usize, usize, u64), RunRecord)> = jobs
+        .par_iter()
+        .map(|&(i, c, p, seed)| {
+            let r = scenarios[i].cases[c].run(p, seed);
+            tick();
+            ((i, c, p, seed), r)
+        })
+        .collect();
+    records.sort_by_key(|(key, _)| *key);
+    let mut results: Vec<ScenarioResults> = scenarios
+        .into_iter()
+        .map(|scenario| ScenarioResults {
+            scenario,
+            runs: Vec::new(),
+        })
+        .collect();
+    for ((i, ..), r) in records {
+        results[i].runs.push(r);
+    }
+    results
+}
+
+/// How many runs [`run_all`] will make.
+pub fn run_count(scenarios: &[Scenario]) -> usize {
+    scenarios
+        .iter()
+        .map(|s| s.cases.iter().map(|c| c.planners.len()).sum::<usize>() * s.spec.scenario.runs)
+        .sum()
+}

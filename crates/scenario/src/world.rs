@@ -1,0 +1,224 @@
+//! World kinds: what `[world]` describes, built and checked once.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use fieldtree_collision::{ObstacleSpec3, PointValidity, StateSpace, World2, World3, WorldSpec2};
+use fieldtree_collision::{WorldError, WorldSpec3};
+use serde::Deserialize;
+use serde::de::DeserializeOwned;
+
+use crate::error::FieldIssue;
+use crate::schema::ProblemSpec;
+
+/// What `world.kind` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum WorldKind {
+    /// A point in a 2-D map of convex polygons (the paper's section 3).
+    Plane,
+    /// A point in 3-D among boxes and convex hulls.
+    Space,
+    /// A robot arm from a URDF in robots/, obstacles in its base frame.
+    Arm,
+}
+
+impl WorldKind {
+    /// Every kind, in the order errors list them.
+    pub const ALL: [WorldKind; 3] = [Self::Plane, Self::Space, Self::Arm];
+
+    /// The name scenario files use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Plane => "plane",
+            Self::Space => "space",
+            Self::Arm => "arm",
+        }
+    }
+}
+
+impl fmt::Display for WorldKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// `[world]` of kind `arm`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmWorldSpec {
+    /// The robot's URDF, relative to the scenario file's folder.
+    pub robot: String,
+    /// Obstacles in the robot's base frame, metres.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec3>,
+}
+
+/// A built, checked world with its start and goal.
+#[derive(Debug, Clone)]
+pub enum BuiltWorld {
+    /// `kind = "plane"`.
+    Plane {
+        /// The map.
+        world: World2,
+        /// Start.
+        start: [f64; 2],
+        /// Goal.
+        goal: [f64; 2],
+    },
+    /// `kind = "space"`.
+    Space {
+        /// The workspace.
+        world: World3,
+        /// Start.
+        start: [f64; 3],
+        /// Goal.
+        goal: [f64; 3],
+    },
+}
+
+impl BuiltWorld {
+    /// Which kind.
+    pub fn kind(&self) -> WorldKind {
+        match self {
+            Self::Plane { .. } => WorldKind::Plane,
+            Self::Space { .. } => WorldKind::Space,
+        }
+    }
+}
+
+fn parse<T: DeserializeOwned>(table: &toml::Table) -> Result<T, FieldIssue> {
+    toml::Value::Table(table.clone())
+        .try_into()
+        .map_err(|e: toml::de::Error| FieldIssue::Schema {
+            table: "world".into(),
+            message: e.message().trim_end().to_owned(),
+        })
+}
+
+fn world_issue(e: WorldError) -> FieldIssue {
+    let e = e.within("world");
+    FieldIssue::value(e.field, e.value, e.reason)
+}
+
+/// Builds `[world]` and checks `[problem]` against it. `file` is the
+/// scenario's path, against whose folder a robot file is resolved.
+pub(crate) fn build(
+    table: &toml::Table,
+    problem: &ProblemSpec,
+    file: &Path,
+) -> Result<BuiltWorld, FieldIssue> {
+    let mut rest = table.clone();
+    let kind = match rest.remove("kind") {
+        None => {
+            return Err(FieldIssue::value(
+                "world.kind",
+                "(missing)",
+                "say which kind of world: \"plane\", \"space\" or \"arm\"",
+            ));
+        }
+        Some(toml::Value::String(s)) => WorldKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                FieldIssue::value(
+                    "world.kind",
+                    format!("{s:?}"),
+                    "unknown world kind: expected \"plane\", \"space\" or \"arm\"",
+                )
+            })?,
+        Some(other) => {
+            return Err(FieldIssue::value(
+                "world.kind",
+                other,
+                "must be a string: \"plane\", \"space\" or \"arm\"",
+            ));
+        }
+    };
+    match kind {
+        WorldKind::Plane => {
+            let world = parse::<WorldSpec2>(&rest)?.build().map_err(world_issue)?;
+            let (start, goal) = endpoints::<2, _>(problem, &world)?;
+            Ok(BuiltWorld::Plane { world, start, goal })
+        }
+        WorldKind::Space => {
+            let world = parse::<WorldSpec3>(&rest)?.build().map_err(world_issue)?;
+            let (start, goal) = endpoints::<3, _>(problem, &world)?;
+            Ok(BuiltWorld::Space { world, start, goal })
+        }
+        WorldKind::Arm => {
+            let spec: ArmWorldSpec = parse(&rest)?;
+            let folder = file.parent().unwrap_or(Path::new("."));
+            let robot: PathBuf = folder.join(&spec.robot);
+            if !robot.is_file() {
+                return Err(FieldIssue::value(
+                    "world.robot",
+                    format!("{:?}", spec.robot),
+                    format!("no such file ({})", robot.display()),
+                ));
+            }
+            Err(FieldIssue::value(
+                "world.kind",
+                "\"arm\"",
+                "the arm's joint-space checker is not built yet (issue 9); \
+                 plane and space worlds run",
+            ))
+        }
+    }
+}
+
+/// Start and goal of a point world: `N` finite coordinates each, in the
+/// bounds and outside every obstacle.
+fn endpoints<const N: usize, W>(
+    problem: &ProblemSpec,
+    world: &fieldtree_collision::World<N, W>,
+) -> Result<([f64; N], [f64; N]), FieldIssue>
+where
+    W: fieldtree_collision::ConvexObstacle<N>,
+{
+    if let Some(pose) = &problem.goal_pose {
+        return Err(FieldIssue::value(
+            "problem.goal_pose",
+            format!("{pose:?}"),
+            "a goal pose needs an arm world; give `problem.goal` as coordinates",
+        ));
+    }
+    let Some(goal) = &problem.goal else {
+        return Err(FieldIssue::value(
+            "problem.goal",
+            "(missing)",
+            "give the goal's coordinates",
+        ));
+    };
+    let mut out = [[0.0; N]; 2];
+    for (k, (field, q)) in [("problem.start", &problem.start), ("problem.goal", goal)]
+        .into_iter()
+        .enumerate()
+    {
+        let value = format!("{q:?}");
+        if q.len() != N {
+            return Err(FieldIssue::value(
+                field,
+                value,
+                format!("expected {N} coordinates, found {}", q.len()),
+            ));
+        }
+        let q: [f64; N] = std::array::from_fn(|i| q[i]);
+        if !q.iter().all(|x| x.is_finite()) {
+            return Err(FieldIssue::value(
+                field,
+                value,
+                "every coordinate must be a finite number",
+            ));
+        }
+        if !world.bounds().contains(&q) {
+            return Err(FieldIssue::value(field, value, "outside world.bounds"));
+        }
+        if !world.point_valid(&q) {
+            let id = world.obstacle_at(&q).unwrap_or(0);
+            let reason = format!("inside obstacle {}", world.obstacle_names()[id]);
+            return Err(FieldIssue::value(field, value, reason));
+        }
+        out[k] = q;
+    }
+    Ok((out[0], out[1]))
+}
