@@ -31,17 +31,28 @@ fn percent(ok: usize, n: usize) -> f64 {
     ok as f64 / n.max(1) as f64 * 100.0
 }
 
-/// Decimal places a metric is shown with.
-fn decimals(metric: Metric) -> usize {
+/// Decimal places a metric is shown with. Lengths get `shift` more places
+/// (see [`length_shift`]), so metres show millimetres where pixels show whole
+/// pixels.
+fn decimals(metric: Metric, shift: usize) -> usize {
     match metric {
-        Metric::PathLength | Metric::Iterations => 0,
-        Metric::InflectionPoints | Metric::MinClearance => 1,
+        Metric::PathLength => shift,
+        Metric::Iterations => 0,
+        Metric::MinClearance => 1 + shift,
+        Metric::InflectionPoints => 1,
         Metric::CurvatureVariation | Metric::RedundantNodeRatio => 3,
         Metric::RunningTime => 6,
     }
 }
 
-fn show(s: Option<Summary>, metric: Metric) -> String {
+/// Extra decimal places for lengths: none at 100 world units per paper unit
+/// (pixels), one more per factor of ten below that.
+fn length_shift(r: &ScenarioResults) -> usize {
+    let unit = r.scenario.spec.units.field_unit;
+    (2.0 - unit.log10().round()).clamp(0.0, 6.0) as usize
+}
+
+fn show(s: Option<Summary>, metric: Metric, shift: usize) -> String {
     match s {
         None => "—".into(),
         Some(s) if metric == Metric::RunningTime => format!(
@@ -51,7 +62,7 @@ fn show(s: Option<Summary>, metric: Metric) -> String {
             s.median * 1e3
         ),
         Some(s) => {
-            let d = decimals(metric);
+            let d = decimals(metric, shift);
             format!("{:.d$} ± {:.d$} (median {:.d$})", s.mean, s.sd, s.median)
         }
     }
@@ -261,7 +272,7 @@ fn judge(r: &ScenarioResults, claim: &Claim) -> Judged {
                 return Judged::not_comparable(why, timing);
             }
             let s = summary(r, planner, *metric).expect("checked above");
-            let d = decimals(*metric);
+            let d = decimals(*metric, length_shift(r));
             let inside = *value >= s.p05 && *value <= s.p95;
             Judged {
                 ours: format!(
@@ -296,6 +307,7 @@ fn claim_text(claim: &Claim) -> (&str, String) {
 
 /// The table of every metric, the running times and the failures of one case.
 fn metrics_tables(out: &mut String, r: &ScenarioResults, case: &Case, unit: &str) {
+    let shift = length_shift(r);
     let _ = writeln!(
         out,
         "Mean ± standard deviation (median) over successful runs; lengths in {unit}.\n"
@@ -321,7 +333,7 @@ fn metrics_tables(out: &mut String, r: &ScenarioResults, case: &Case, unit: &str
             percent(ok, n)
         );
         for &m in &shown {
-            let _ = write!(line, " {} |", show(summary(r, subject, m), m));
+            let _ = write!(line, " {} |", show(summary(r, subject, m), m, shift));
         }
         let _ = writeln!(out, "{line}");
     }
@@ -336,7 +348,8 @@ fn metrics_tables(out: &mut String, r: &ScenarioResults, case: &Case, unit: &str
             r.scenario.label(subject),
             show(
                 summary(r, subject, Metric::RunningTime),
-                Metric::RunningTime
+                Metric::RunningTime,
+                shift
             )
         );
     }
@@ -378,6 +391,7 @@ fn scenario_section(out: &mut String, r: &ScenarioResults) {
     let meta = &spec.scenario;
     let unit = &spec.units.length;
     let base = r.scenario.base();
+    let shift = length_shift(r);
     let _ = writeln!(out, "## {}: {}\n", meta.name, meta.title);
     let _ = writeln!(
         out,
@@ -394,11 +408,17 @@ fn scenario_section(out: &mut String, r: &ScenarioResults) {
         spec.parameters.max_iter,
     );
 
-    if let Some(paper) = &spec.paper {
+    if let Some(paper) = &spec.paper
+        && let Some(table) = &paper.table
+        && !paper.rows.is_empty()
+    {
+        let rests_on = paper
+            .repetitions
+            .map_or_else(|| "an unstated number of".to_owned(), |n| n.to_string());
         let _ = writeln!(
             out,
-            "### {} beside ours\n\nThe paper's averages rest on {} runs; ours on the successful runs among {}.\n",
-            paper.table, paper.repetitions, meta.runs
+            "### {table} beside ours\n\nThe paper's averages rest on {rests_on} runs; ours on the successful runs among {}.\n",
+            meta.runs
         );
         let _ = writeln!(
             out,
@@ -413,12 +433,14 @@ fn scenario_section(out: &mut String, r: &ScenarioResults) {
                 row.path_length,
                 show(
                     summary(r, &row.planner, Metric::PathLength),
-                    Metric::PathLength
+                    Metric::PathLength,
+                    shift
                 ),
                 row.iterations,
                 show(
                     summary(r, &row.planner, Metric::Iterations),
-                    Metric::Iterations
+                    Metric::Iterations,
+                    shift
                 ),
                 percent(ok, n),
             );
@@ -449,7 +471,7 @@ fn scenario_section(out: &mut String, r: &ScenarioResults) {
                     r.scenario.label(&row.planner),
                     row.running_time_s,
                     row.running_time_s / paper_ref,
-                    show(ours, Metric::RunningTime),
+                    show(ours, Metric::RunningTime, shift),
                 );
             }
         }
@@ -483,11 +505,11 @@ fn scenario_section(out: &mut String, r: &ScenarioResults) {
         out.push('\n');
     }
 
-    let _ = writeln!(out, "### Figures\n");
     if let Some(file) = figures::environment_file(r) {
+        let _ = writeln!(out, "### Figures\n");
         let _ = writeln!(out, "![{}](figures/{file})\n", meta.title);
+        figure_links(out, r, base);
     }
-    figure_links(out, r, base);
 
     for case in &r.scenario.cases[1..] {
         let variant = case.variant.as_deref().unwrap_or_default();
@@ -502,7 +524,7 @@ fn scenario_section(out: &mut String, r: &ScenarioResults) {
 
 /// The whole report.
 pub fn markdown(results: &[ScenarioResults], runs_override: Option<usize>) -> String {
-    let mut out = String::from("# Reproduction of the paper's 2-D experiments\n\n");
+    let mut out = String::from("# Reproduction of the paper's experiments\n\n");
     out.push_str(
         "Written by `cargo xtask reproduce` from the scenario files in `configs/`; \
          do not edit by hand. Raw per-run data: [`data/runs.csv`](data/runs.csv).\n\n",

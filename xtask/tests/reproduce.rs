@@ -84,9 +84,9 @@ fn the_same_seeds_give_the_same_report_and_data() {
         );
     }
     let csv = std::fs::read_to_string(a.join("data/runs.csv")).unwrap();
-    // 5 quick runs x (3 base planners + 2 of the paper_literal variant)
-    // x 2 scenarios, plus the header.
-    assert_eq!(csv.lines().count(), 51);
+    // 5 quick runs x ((3 base planners + 2 of the paper_literal variant)
+    // x 2 maps + 3 planners in space_two_barriers), plus the header.
+    assert_eq!(csv.lines().count(), 66);
     for dir in [a, b] {
         let _ = std::fs::remove_dir_all(dir);
     }

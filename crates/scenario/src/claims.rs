@@ -215,11 +215,15 @@ impl Claim {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PaperSpec {
-    /// The table the rows come from (`Table 2`).
-    pub table: String,
-    /// How many repetitions the paper's averages rest on.
-    pub repetitions: usize,
+    /// The table the rows come from (`Table 2`); `None` when the scenario
+    /// checks claims of the text only.
+    #[serde(default)]
+    pub table: Option<String>,
+    /// How many repetitions the paper's averages rest on, when it says.
+    #[serde(default)]
+    pub repetitions: Option<usize>,
     /// The table's rows.
+    #[serde(default)]
     pub rows: Vec<PaperRow>,
     /// The claims of the text.
     #[serde(default)]
