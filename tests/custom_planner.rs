@@ -141,7 +141,7 @@ fn a_registered_planner_runs_through_a_scenario_file() {
     assert_eq!(runs.len(), 20);
     let mut solved = 0;
     for run in runs {
-        let Trace::Plane(result) = &run.trace else {
+        let Some(Trace::Plane(result)) = &run.trace else {
             panic!("a plane world");
         };
         if let Ok(solution) = result {

@@ -11,8 +11,8 @@ const SEEDS: std::ops::RangeInclusive<u64> = 1..=20;
 fn solve(case: &Case, alg: &str, seed: u64) -> Result<Solution<2>, PlanError<2>> {
     let index = case.planners.iter().position(|p| p.name == alg).unwrap();
     match case.run(index, seed).trace {
-        Trace::Plane(result) => result,
-        other => panic!("{alg}: not a 2-D run: {}", other.outcome_name()),
+        Some(Trace::Plane(result)) => result,
+        other => panic!("{alg}: not a 2-D run: {other:?}"),
     }
 }
 

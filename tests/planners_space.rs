@@ -93,10 +93,10 @@ fn space_paths_are_valid_deterministic_and_found_at_the_reported_rate() {
         let mut solved = 0;
         for seed in 1..=20 {
             let run = case.run(index, seed);
-            let Trace::Space(result) = &run.trace else {
+            let Some(Trace::Space(result)) = &run.trace else {
                 panic!("a space world gives 3-D runs");
             };
-            let Trace::Space(again) = case.run(index, seed).trace else {
+            let Some(Trace::Space(again)) = case.run(index, seed).trace else {
                 unreachable!()
             };
             match (result, &again) {

@@ -294,6 +294,16 @@ fn negative_zero_nan_and_infinite_numbers() {
             "planners.apf.stall_fraction = 5",
         ),
         (
+            "max_iter = 6000",
+            "max_iter = 100000000",
+            "parameters.max_iter = 100000000: at most 10000000",
+        ),
+        (
+            "reselect_attempts = 2",
+            "reselect_attempts = 1000000000",
+            "planners.rrt_apf.reselect_attempts = 1000000000: at most 100",
+        ),
+        (
             "step_size = 0.5",
             "step_size = 1e308",
             "parameters.step_size = 1e308: times units.field_unit = 100 is not a finite length",

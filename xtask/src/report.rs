@@ -1,8 +1,9 @@
 //! The reproduction report (Markdown), the raw data (CSV) and a console summary.
 //!
 //! Every line of the report that carries a measured time ends with
-//! `<!-- timing -->`, and the CSV's timing column is its last one: those are
-//! the only parts that may differ between two runs of the same seeds.
+//! `<!-- timing -->`, and times are kept out of runs.csv in their own
+//! timings.csv: those are the only parts that may differ between two runs of
+//! the same seeds.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -22,7 +23,7 @@ fn summary(r: &ScenarioResults, subject: &Subject, metric: Metric) -> Option<Sum
 
 fn successes(r: &ScenarioResults, subject: &Subject) -> (usize, usize) {
     let total = r.of(subject).count();
-    let ok = r.of(subject).filter(|run| run.trace.is_ok()).count();
+    let ok = r.of(subject).filter(|run| run.is_ok()).count();
     (ok, total)
 }
 
@@ -55,6 +56,12 @@ fn length_shift(r: &ScenarioResults) -> usize {
 fn show(s: Option<Summary>, metric: Metric, shift: usize) -> String {
     match s {
         None => "—".into(),
+        // Clearance is infinite with no obstacle in the world; nothing else
+        // can be, but the report must never print inf or NaN.
+        Some(s) if !(s.mean.is_finite() && s.sd.is_finite()) => match metric {
+            Metric::MinClearance => "unbounded (no obstacles)".into(),
+            _ => "not finite".into(),
+        },
         Some(s) if metric == Metric::RunningTime => format!(
             "{:.3} ± {:.3} ms (median {:.3})",
             s.mean * 1e3,
@@ -63,32 +70,39 @@ fn show(s: Option<Summary>, metric: Metric, shift: usize) -> String {
         ),
         Some(s) => {
             let d = decimals(metric, shift);
-            format!("{:.d$} ± {:.d$} (median {:.d$})", s.mean, s.sd, s.median)
+            // `+ 0.0` turns a negative zero (an empty f64 sum is −0) into 0.
+            format!(
+                "{:.d$} ± {:.d$} (median {:.d$})",
+                s.mean + 0.0,
+                s.sd + 0.0,
+                s.median + 0.0
+            )
         }
     }
 }
 
-/// The raw per-run data, one row per run, timing last.
+/// The raw per-run data, one row per run. Timings are in [`timings_csv`], so
+/// this file changes only when results do.
 pub fn csv(results: &[ScenarioResults]) -> String {
     let mut out = String::from(
         "scenario,variant,algorithm,seed,success,outcome,path_length,iterations,inflection_points,\
          curvature_variation,min_clearance,redundant_node_ratio,tree_size,path_nodes,\
-         collision_checks,reselections,running_time_s\n",
+         collision_checks,reselections\n",
     );
     for r in results {
         for run in &r.runs {
             let m = run.metrics.as_ref();
             let opt = |v: Option<String>| v.unwrap_or_default();
-            let stats = run.trace.stats();
+            let stats = run.stats;
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.9}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 r.scenario.name(),
                 run.subject.variant.as_deref().unwrap_or(""),
                 run.subject.planner,
                 run.seed,
-                run.trace.is_ok(),
-                run.trace.outcome_name(),
+                run.is_ok(),
+                run.outcome,
                 opt(m.map(|m| format!("{:.6}", m.length))),
                 run.iterations,
                 opt(m.map(|m| m.inflection_points.to_string())),
@@ -98,9 +112,27 @@ pub fn csv(results: &[ScenarioResults]) -> String {
                 opt(m.map(|m| format!("{:.6}", m.min_clearance))),
                 opt(m.map(|m| format!("{:.6}", m.redundant_node_ratio))),
                 opt(m.map(|m| m.tree_size.to_string())),
-                opt(run.trace.path_nodes().map(|n| n.to_string())),
+                opt(run.path_nodes.map(|n| n.to_string())),
                 opt(stats.map(|s| s.collision_checks.to_string())),
                 opt(stats.map(|s| s.reselections.to_string())),
+            );
+        }
+    }
+    out
+}
+
+/// Wall-clock seconds of every run, keyed as in [`csv`].
+pub fn timings_csv(results: &[ScenarioResults]) -> String {
+    let mut out = String::from("scenario,variant,algorithm,seed,running_time_s\n");
+    for r in results {
+        for run in &r.runs {
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{:.9}",
+                r.scenario.name(),
+                run.subject.variant.as_deref().unwrap_or(""),
+                run.subject.planner,
+                run.seed,
                 run.seconds,
             );
         }
@@ -115,7 +147,7 @@ pub fn console_summary(r: &ScenarioResults) -> String {
         for subject in case.subjects() {
             let (ok, n) = successes(r, &subject);
             let len = summary(r, &subject, Metric::PathLength)
-                .map_or("—".into(), |s| format!("{:.0}", s.mean));
+                .map_or("—".into(), |s| format!("{:.0}", s.mean + 0.0));
             let _ = write!(
                 out,
                 "\n  {:8} success {ok}/{n}, mean path length {len}",
@@ -192,6 +224,13 @@ fn judge(r: &ScenarioResults, claim: &Claim) -> Judged {
             else {
                 unreachable!("both sides were checked above");
             };
+            let finite = |x: &Summary| x.mean.is_finite() && x.sd.is_finite();
+            if !(finite(&a) && finite(&b)) {
+                return Judged::not_comparable(
+                    format!("the {} is not finite (no obstacles?)", metric.label()),
+                    timing,
+                );
+            }
             if b.mean == 0.0 {
                 return Judged::not_comparable(
                     format!(
@@ -272,6 +311,12 @@ fn judge(r: &ScenarioResults, claim: &Claim) -> Judged {
                 return Judged::not_comparable(why, timing);
             }
             let s = summary(r, planner, *metric).expect("checked above");
+            if !(s.p05.is_finite() && s.p95.is_finite()) {
+                return Judged::not_comparable(
+                    format!("the {} is not finite (no obstacles?)", metric.label()),
+                    timing,
+                );
+            }
             let d = decimals(*metric, length_shift(r));
             let inside = *value >= s.p05 && *value <= s.p95;
             Judged {
@@ -355,10 +400,8 @@ fn metrics_tables(out: &mut String, r: &ScenarioResults, case: &Case, unit: &str
     }
     let mut failures: BTreeMap<(usize, &str), usize> = BTreeMap::new();
     for (order, subject) in subjects.iter().enumerate() {
-        for run in r.of(subject).filter(|run| !run.trace.is_ok()) {
-            *failures
-                .entry((order, run.trace.outcome_name()))
-                .or_default() += 1;
+        for run in r.of(subject).filter(|run| !run.is_ok()) {
+            *failures.entry((order, run.outcome)).or_default() += 1;
         }
     }
     if !failures.is_empty() {

@@ -6,10 +6,11 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use clap::Args;
-use fieldtree::scenario::{Scenario, ScenarioResults, run_all, run_count};
+use fieldtree::scenario::{BYTES_PER_RUN, Scenario, ScenarioResults, run_all, run_count};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::{figures, output, repo_root, report};
+use crate::output::{self, OutputSet};
+use crate::{figures, repo_root, report};
 
 /// Flags of `cargo xtask reproduce`.
 #[derive(Args, Debug, Clone)]
@@ -17,29 +18,44 @@ pub struct Options {
     /// Run only the named scenario (its `scenario.name`); repeatable.
     #[arg(long = "only", value_name = "NAME")]
     pub only: Vec<String>,
-    /// Runs (seeds) per algorithm, instead of each scenario's `runs`.
+    /// Runs (seeds) per planner, instead of each scenario's `runs`.
     #[arg(long, value_name = "N")]
     pub runs: Option<usize>,
-    /// A few runs per algorithm (5), for CI and a first look.
+    /// A few runs per planner (5), for CI and a first look; written to
+    /// target/reproduce-quick/ unless --out says otherwise, so the committed
+    /// report is never replaced by a 5-run one.
     #[arg(long, conflicts_with = "runs")]
     pub quick: bool,
     /// Folder for reproduction.md, figures/ and data/ [default: docs/].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Folder of scenario files [default: configs/].
-    #[arg(long, value_name = "DIR")]
+    /// Folder of scenario files, or one scenario file [default: configs/].
+    #[arg(long, value_name = "PATH")]
     pub configs: Option<PathBuf>,
 }
 
-/// Scenario files in `dir`, sorted by name so reports are stable.
-fn scenario_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+/// Memory the run records of one reproduction may take before it is refused.
+const MEMORY_CEILING: usize = 4 << 30;
+
+/// Scenario files at `path` (a folder's `*.toml`, sorted by name so reports
+/// are stable, or one file).
+fn scenario_files(path: &Path) -> Result<Vec<PathBuf>, String> {
+    if path.is_file() {
+        return Ok(vec![path.to_path_buf()]);
+    }
     let entries =
-        std::fs::read_dir(dir).map_err(|e| format!("{}: cannot list: {e}", dir.display()))?;
+        std::fs::read_dir(path).map_err(|e| format!("{}: cannot list: {e}", path.display()))?;
     let mut files: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
+    if files.is_empty() {
+        return Err(format!(
+            "{}: no scenario files (*.toml) to run; nothing was written",
+            path.display()
+        ));
+    }
     Ok(files)
 }
 
@@ -92,28 +108,53 @@ pub fn run(options: &Options) -> Result<(), String> {
         .configs
         .clone()
         .unwrap_or_else(|| root.join("configs"));
-    let out = options.out.clone().unwrap_or_else(|| root.join("docs"));
+    let out = options.out.clone().unwrap_or_else(|| {
+        if options.quick {
+            root.join("target").join("reproduce-quick")
+        } else {
+            root.join("docs")
+        }
+    });
     let runs_override = if options.quick { Some(5) } else { options.runs };
+    if runs_override == Some(0) {
+        return Err("--runs 0: run each planner at least once".into());
+    }
 
-    let mut scenarios = Vec::new();
+    let mut scenarios: Vec<Scenario> = Vec::new();
+    let mut seen: Vec<(String, PathBuf)> = Vec::new();
     let mut errors = Vec::new();
     for file in scenario_files(&configs)? {
         // Report paths relative to the repository when they are inside it.
         let shown = file
             .strip_prefix(&root)
             .map_or(file.clone(), Path::to_path_buf);
-        match std::fs::read_to_string(&file)
+        let loaded = std::fs::read_to_string(&file)
             .map_err(|e| format!("{}: cannot read: {e}", shown.display()))
-            .and_then(|text| Scenario::from_toml(&text, &shown).map_err(|e| e.to_string()))
-        {
-            Ok(s) if options.only.is_empty() || options.only.iter().any(|n| n == s.name()) => {
-                scenarios.push(match runs_override {
-                    Some(n) => s.with_runs(n)?,
-                    None => s,
-                });
+            .and_then(|text| Scenario::from_toml(&text, &shown).map_err(|e| e.to_string()));
+        let s = match loaded {
+            Ok(s) => s,
+            Err(e) => {
+                errors.push(e);
+                continue;
             }
-            Ok(_) => {}
-            Err(e) => errors.push(e),
+        };
+        // Names become file names in --out: two files of one name would
+        // overwrite each other's figures.
+        if let Some((_, other)) = seen.iter().find(|(n, _)| n == s.name()) {
+            errors.push(format!(
+                "{}: scenario.name = {:?}: {} already uses this name",
+                shown.display(),
+                s.name(),
+                other.display()
+            ));
+            continue;
+        }
+        seen.push((s.name().to_owned(), shown.clone()));
+        if options.only.is_empty() || options.only.iter().any(|n| n == s.name()) {
+            scenarios.push(match runs_override {
+                Some(n) => s.with_runs(n)?,
+                None => s,
+            });
         }
     }
     for name in &options.only {
@@ -127,17 +168,31 @@ pub fn run(options: &Options) -> Result<(), String> {
     for e in &errors {
         eprintln!("error: {e}");
     }
+    let count = run_count(&scenarios);
+    let bytes = count.saturating_mul(BYTES_PER_RUN);
+    if bytes > MEMORY_CEILING {
+        return Err(format!(
+            "{count} runs would hold about {:.1} GiB of results (limit {} GiB); \
+             run fewer seeds (--runs) or fewer scenarios (--only)",
+            bytes as f64 / (1u64 << 30) as f64,
+            MEMORY_CEILING >> 30
+        ));
+    }
 
-    let progress = Progress::new(run_count(&scenarios));
+    // Lock and stage before the first run, so an unwritable --out or a
+    // concurrent run is found now, not after the last planner.
+    output::install_interrupt_cleanup();
+    let mut set = OutputSet::open(&out)?;
+
+    let progress = Progress::new(count);
     let started = std::time::Instant::now();
     let results = run_all(scenarios, || progress.tick());
     progress.finish();
     let wall = started.elapsed();
-    let total: usize = results.iter().map(|r| r.runs.len()).sum();
     for r in &results {
         eprintln!("{}", report::console_summary(r));
     }
-    eprintln!("reproduce: {} runs in {:.1} s", total, wall.as_secs_f64());
+    eprintln!("reproduce: {count} runs in {:.1} s", wall.as_secs_f64());
 
     if !errors.is_empty() {
         return Err(format!(
@@ -146,32 +201,31 @@ pub fn run(options: &Options) -> Result<(), String> {
             out.display()
         ));
     }
-    write_outputs(&results, &out, runs_override)
-}
-
-fn write_outputs(
-    results: &[ScenarioResults],
-    out: &Path,
-    runs_override: Option<usize>,
-) -> Result<(), String> {
-    let mut figure_files = Vec::new();
-    for r in results {
-        for (name, svg) in figures::scenario_figures(r)? {
-            let path = out.join("figures").join(&name);
-            output::write_atomic(&path, svg.as_bytes())?;
-            figure_files.push(name);
-        }
-    }
-    output::write_atomic(
-        &out.join("data").join("runs.csv"),
-        report::csv(results).as_bytes(),
-    )?;
-    let text = report::markdown(results, runs_override);
-    output::write_atomic(&out.join("reproduction.md"), text.as_bytes())?;
+    let figures = stage_outputs(&mut set, &results, runs_override)?;
+    set.commit()?;
     eprintln!(
-        "reproduce: wrote {}, {} figures and data/runs.csv",
+        "reproduce: wrote {}, {figures} figures, data/runs.csv and data/timings.csv",
         out.join("reproduction.md").display(),
-        figure_files.len()
     );
     Ok(())
+}
+
+/// Stages the whole output set; returns the number of figures.
+fn stage_outputs(
+    set: &mut OutputSet,
+    results: &[ScenarioResults],
+    runs_override: Option<usize>,
+) -> Result<usize, String> {
+    let mut figures = 0;
+    for r in results {
+        for (name, svg) in figures::scenario_figures(r)? {
+            set.write(&format!("figures/{name}"), svg.as_bytes())?;
+            figures += 1;
+        }
+    }
+    set.write("data/runs.csv", report::csv(results).as_bytes())?;
+    set.write("data/timings.csv", report::timings_csv(results).as_bytes())?;
+    let text = report::markdown(results, runs_override);
+    set.write("reproduction.md", text.as_bytes())?;
+    Ok(figures)
 }

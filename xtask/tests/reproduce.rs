@@ -38,18 +38,15 @@ fn report_without_timing(path: &Path) -> String {
         .join("\n")
 }
 
-/// The CSV without its last (timing) column.
+/// The per-run results, which carry no timing (that is data/timings.csv).
 fn csv_without_timing(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap();
     let header = text.lines().next().unwrap();
     assert!(
-        header.ends_with(",running_time_s"),
-        "timing is no longer the last column: {header}"
+        !header.contains("running_time"),
+        "a timing column is back in runs.csv: {header}"
     );
-    text.lines()
-        .map(|l| l.rsplit_once(',').unwrap().0)
-        .collect::<Vec<_>>()
-        .join("\n")
+    text
 }
 
 #[test]
@@ -83,6 +80,8 @@ fn the_same_seeds_give_the_same_report_and_data() {
             "{svg}"
         );
     }
+    let timings = std::fs::read_to_string(a.join("data/timings.csv")).unwrap();
+    assert_eq!(timings.lines().count(), 66, "one timing per run");
     let csv = std::fs::read_to_string(a.join("data/runs.csv")).unwrap();
     // 5 quick runs x ((3 base planners + 2 of the paper_literal variant)
     // x 2 maps + 3 planners in space_two_barriers), plus the header.
@@ -169,4 +168,161 @@ fn only_selects_a_scenario_and_rejects_unknown_names() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("env_z"));
     let _ = std::fs::remove_dir_all(dir);
+}
+
+fn stderr_of(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn configs_may_be_one_file_but_not_an_empty_folder() {
+    let empty = scratch("empty-configs");
+    let out_dir = scratch("empty-out");
+    let out = reproduce(&[
+        "--quick",
+        "--configs",
+        empty.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        stderr_of(&out).contains("no scenario files"),
+        "{}",
+        stderr_of(&out)
+    );
+    let file = repo().join("configs/env_b.toml");
+    let out = reproduce(&[
+        "--quick",
+        "--configs",
+        file.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let report = std::fs::read_to_string(out_dir.join("reproduction.md")).unwrap();
+    assert!(report.contains("## env_b") && !report.contains("## env_a"));
+    let leftovers: Vec<_> = std::fs::read_dir(&out_dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".reproduce"))
+        .collect();
+    assert!(
+        leftovers.is_empty(),
+        "staging or lock left behind: {leftovers:?}"
+    );
+    for dir in [empty, out_dir] {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
+#[test]
+fn two_files_of_one_name_and_zero_runs_are_refused() {
+    let configs = scratch("same-name");
+    let out_dir = scratch("same-name-out");
+    let good = std::fs::read_to_string(repo().join("configs/env_a.toml")).unwrap();
+    std::fs::write(configs.join("a.toml"), &good).unwrap();
+    std::fs::write(configs.join("b.toml"), &good).unwrap();
+    let out = reproduce(&[
+        "--quick",
+        "--configs",
+        configs.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        stderr_of(&out).contains("b.toml: scenario.name = \"env_a\"")
+            && stderr_of(&out).contains("a.toml already uses this name"),
+        "{}",
+        stderr_of(&out)
+    );
+    assert!(!out_dir.join("reproduction.md").exists());
+    let out = reproduce(&["--runs", "0", "--out", out_dir.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(stderr_of(&out).contains("--runs 0"), "{}", stderr_of(&out));
+    for dir in [configs, out_dir] {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
+#[test]
+fn a_folder_another_run_is_writing_is_refused_before_any_run() {
+    let out_dir = scratch("locked");
+    // This test process is alive, so its pid in the lock is a live holder.
+    std::fs::write(
+        out_dir.join(".reproduce.lock"),
+        format!("{}\n", std::process::id()),
+    )
+    .unwrap();
+    let out = reproduce(&[
+        "--quick",
+        "--only",
+        "env_a",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = stderr_of(&out);
+    assert!(
+        err.contains(&format!("process {}", std::process::id())),
+        "{err}"
+    );
+    assert!(
+        !err.contains("runs in"),
+        "it ran before checking the lock: {err}"
+    );
+    // A lock left by a process that is gone is taken over.
+    std::fs::write(out_dir.join(".reproduce.lock"), "4194303\n").unwrap();
+    let out = reproduce(&[
+        "--quick",
+        "--only",
+        "env_a",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    assert!(!out_dir.join(".reproduce.lock").exists());
+    let _ = std::fs::remove_dir_all(out_dir);
+}
+
+#[test]
+fn degenerate_scenarios_never_put_nan_or_inf_in_the_report() {
+    let configs = scratch("degenerate");
+    let out_dir = scratch("degenerate-out");
+    let text = std::fs::read_to_string(repo().join("configs/env_a.toml")).unwrap();
+    let mut doc: toml::Table = text.parse().unwrap();
+    doc["world"].as_table_mut().unwrap().remove("obstacles");
+    doc["scenario"]
+        .as_table_mut()
+        .unwrap()
+        .insert("name".into(), "open".into());
+    std::fs::write(configs.join("open.toml"), toml::to_string(&doc).unwrap()).unwrap();
+    doc["scenario"]
+        .as_table_mut()
+        .unwrap()
+        .insert("name".into(), "same".into());
+    let start = doc["problem"]["start"].clone();
+    doc["problem"]
+        .as_table_mut()
+        .unwrap()
+        .insert("goal".into(), start);
+    std::fs::write(configs.join("same.toml"), toml::to_string(&doc).unwrap()).unwrap();
+    let out = reproduce(&[
+        "--quick",
+        "--configs",
+        configs.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let report = std::fs::read_to_string(out_dir.join("reproduction.md")).unwrap();
+    for bad in ["NaN", "inf ", "inf)", "-0 ", "-0)"] {
+        assert!(!report.contains(bad), "{bad:?} in the report:\n{report}");
+    }
+    assert!(report.contains("unbounded (no obstacles)"));
+    for dir in [configs, out_dir] {
+        let _ = std::fs::remove_dir_all(dir);
+    }
 }

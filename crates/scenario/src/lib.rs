@@ -23,7 +23,7 @@
 //! let case = scenario.base();
 //! let rrt_apf = case.planners.iter().position(|p| p.name == "rrt_apf").unwrap();
 //! let run = case.run(rrt_apf, 7);
-//! let Trace::Plane(Ok(solution)) = &run.trace else { panic!("{:?}", run.trace.outcome_name()) };
+//! let Some(Trace::Plane(Ok(solution))) = &run.trace else { panic!("{}", run.outcome) };
 //! assert_eq!(solution.path.first(), Some(&[50.0, 50.0]));
 //! assert_eq!(solution.path.last(), Some(&[950.0, 950.0]));
 //! assert_eq!(case.run(rrt_apf, 7).metrics, run.metrics, "a seed fixes the run");
@@ -43,7 +43,7 @@ pub use error::{FieldIssue, ScenarioError};
 pub use registry::{
     BuildContext, PlannerEntry, PointWorlds, Registry, ScenarioPlanner, SharedParams,
 };
-pub use run::{PathMetrics, RunRecord, ScenarioResults, Trace, run_all, run_count};
+pub use run::{BYTES_PER_RUN, PathMetrics, RunRecord, ScenarioResults, Trace, run_all, run_count};
 pub use scenario::{Case, PlannerSlot, Scenario};
 pub use schema::{
     MetricsSpec, PoseSpec, ProblemSpec, ScenarioFile, ScenarioMeta, Table1, UnitsSpec, VariantSpec,

@@ -239,6 +239,9 @@ impl PlannerEntry for RrtEntry {
     }
 }
 
+/// The most pushes section 2.4's re-selection may try for one node.
+pub const MAX_RESELECT_ATTEMPTS: usize = 100;
+
 struct RrtApfEntry;
 
 /// `[planners.rrt_apf]`: what Algorithm 3 and section 2.4 leave open.
@@ -271,6 +274,16 @@ impl PlannerEntry for RrtApfEntry {
         let s = cx.shared;
         let too_close = non_negative(&cx.field("too_close"), spec.too_close)? * s.field_unit;
         let max_push = positive(&cx.field("max_push"), spec.max_push)? * s.field_unit;
+        if spec.reselect_attempts > MAX_RESELECT_ATTEMPTS {
+            return Err(FieldIssue::value(
+                cx.field("reselect_attempts"),
+                spec.reselect_attempts,
+                format!(
+                    "at most {MAX_RESELECT_ATTEMPTS}: every attempt is a repulsion and a \
+                     collision query inside one iteration"
+                ),
+            ));
+        }
         let planner = RrtApf::new(RrtApfParams {
             step: s.step,
             goal_sample_rate: s.goal_sample_rate,

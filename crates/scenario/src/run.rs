@@ -106,8 +106,16 @@ pub struct RunRecord {
     pub subject: Subject,
     /// The seed of its RNG.
     pub seed: u64,
-    /// The path and tree, or why there is none.
-    pub trace: Trace,
+    /// `ok`, or the failure's name (see [`Trace::outcome_name`]).
+    pub outcome: &'static str,
+    /// The search counters, when the search ran.
+    pub stats: Option<SearchStats>,
+    /// Waypoints of the returned path, when there is one.
+    pub path_nodes: Option<usize>,
+    /// The path and tree, or why there is none. [`run_all`] keeps it only for
+    /// each subject's first seed (the one figures draw), so a long sweep's
+    /// memory grows by a small record per run, not by a tree.
+    pub trace: Option<Trace>,
     /// Iterations run (also for failures).
     pub iterations: usize,
     /// Wall-clock seconds inside the planner (also for failures).
@@ -117,6 +125,11 @@ pub struct RunRecord {
 }
 
 impl RunRecord {
+    /// Whether the run found a path.
+    pub fn is_ok(&self) -> bool {
+        self.outcome == "ok"
+    }
+
     /// This run's value of `metric`; `None` for a failed run or a path
     /// without corners (curvature variation).
     pub fn metric(&self, metric: Metric) -> Option<f64> {
@@ -210,7 +223,10 @@ impl Case {
                 variant: self.variant.clone(),
             },
             seed,
-            trace,
+            outcome: trace.outcome_name(),
+            stats: trace.stats(),
+            path_nodes: trace.path_nodes(),
+            trace: Some(trace),
             iterations,
             seconds,
             metrics,
@@ -282,7 +298,10 @@ pub fn run_all(scenarios: Vec<Scenario>, tick: impl Fn() + Sync) -> Vec<Scenario
     let mut records: Vec<((usize, usize, usize, u64), RunRecord)> = jobs
         .par_iter()
         .map(|&(i, c, p, seed)| {
-            let r = scenarios[i].cases[c].run(p, seed);
+            let mut r = scenarios[i].cases[c].run(p, seed);
+            if seed != scenarios[i].spec.scenario.first_seed {
+                r.trace = None;
+            }
             tick();
             ((i, c, p, seed), r)
         })
@@ -300,6 +319,10 @@ pub fn run_all(scenarios: Vec<Scenario>, tick: impl Fn() + Sync) -> Vec<Scenario
     }
     results
 }
+
+/// Bytes [`run_all`] holds per run beyond the first of each subject: the
+/// record itself and its subject's strings, rounded up.
+pub const BYTES_PER_RUN: usize = 256;
 
 /// How many runs [`run_all`] will make.
 pub fn run_count(scenarios: &[Scenario]) -> usize {

@@ -83,6 +83,9 @@ pub(crate) fn is_identifier(s: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
+/// The largest `MAX_ITER` a scenario may ask for.
+pub const MAX_ITERATIONS: usize = 10_000_000;
+
 const IDENTIFIER: &str = "must be an identifier: letters, digits, `_` and `-` only";
 
 impl Scenario {
@@ -411,6 +414,16 @@ fn build_case(
             "parameters.max_iter",
             0,
             "must be at least 1",
+        ));
+    }
+    if t1.max_iter > MAX_ITERATIONS {
+        return Err(FieldIssue::value(
+            "parameters.max_iter",
+            t1.max_iter,
+            format!(
+                "at most {MAX_ITERATIONS}: a tree grows by up to a node per iteration, \
+                 and 10 million nodes already take about half a gigabyte"
+            ),
         ));
     }
     let goal_sample_rate = probability("parameters.goal_sample_rate", t1.goal_sample_rate)?;
