@@ -139,11 +139,20 @@ fn a_registered_planner_runs_through_a_scenario_file() {
         .filter(|r| r.subject.planner == "shooting")
         .collect();
     assert_eq!(runs.len(), 20);
+    // The run loop keeps only the first seed's trace; re-run each seed to
+    // audit its path (a seed fixes the run).
+    let case = results[0].scenario.base();
+    let index = case
+        .planners
+        .iter()
+        .position(|p| p.name == "shooting")
+        .unwrap();
     let mut solved = 0;
-    for run in runs {
-        let Some(Trace::Plane(result)) = &run.trace else {
+    for record in runs {
+        let Some(Trace::Plane(result)) = case.run(index, record.seed).trace else {
             panic!("a plane world");
         };
+        assert_eq!(result.is_ok(), record.is_ok(), "seed {}", record.seed);
         if let Ok(solution) = result {
             solved += 1;
             assert_eq!(solution.path[0], oracle.start);
@@ -153,9 +162,9 @@ fn a_registered_planner_runs_through_a_scenario_file() {
                 oracle.first_collision(&solution.path, 0.25),
                 None,
                 "seed {}",
-                run.seed
+                record.seed
             );
-            assert!(run.metrics.is_some(), "the run loop measured the path");
+            assert!(record.metrics.is_some(), "the run loop measured the path");
         }
     }
     // A two-segment path around env_a's cup exists from many via points, and
