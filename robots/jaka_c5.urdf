@@ -69,41 +69,41 @@
     <child link="link1"/>
     <origin xyz="0 0 0.1184" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-4.71238898038469" upper="4.71238898038469" velocity="3.141592653589793" acceleration="12.566370614359172"/>
+    <limit lower="-4.71238898038469" upper="4.71238898038469" velocity="3.14" acceleration="12.566370614359172" jerk="125.66370614359172"/>
   </joint>
   <joint name="joint2" type="revolute">
     <parent link="link1"/>
     <child link="link2"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.4835298641951802" upper="4.625122517784973" velocity="3.141592653589793" acceleration="12.566370614359172"/>
+    <limit lower="-1.48" upper="4.62" velocity="3.14" acceleration="12.566370614359172" jerk="125.66370614359172"/>
   </joint>
   <joint name="joint3" type="revolute">
     <parent link="link2"/>
     <child link="link3"/>
     <origin xyz="0.43083 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.0543261909900767" upper="3.0543261909900767" velocity="3.141592653589793" acceleration="12.566370614359172"/>
+    <limit lower="-3.05" upper="3.05" velocity="3.14" acceleration="12.566370614359172" jerk="125.66370614359172"/>
   </joint>
   <joint name="joint4" type="revolute">
     <parent link="link3"/>
     <child link="link4"/>
     <origin xyz="0.36895 0 -0.11419" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.4835298641951802" upper="4.625122517784973" velocity="3.141592653589793" acceleration="12.566370614359172"/>
+    <limit lower="-1.48" upper="4.62" velocity="3.14" acceleration="12.566370614359172" jerk="125.66370614359172"/>
   </joint>
   <joint name="joint5" type="revolute">
     <parent link="link4"/>
     <child link="link5"/>
     <origin xyz="0 -0.11378 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-4.71238898038469" upper="4.71238898038469" velocity="3.141592653589793" acceleration="12.566370614359172"/>
+    <limit lower="-4.71238898038469" upper="4.71238898038469" velocity="3.14" acceleration="12.566370614359172" jerk="125.66370614359172"/>
   </joint>
   <joint name="joint6" type="revolute">
     <parent link="link5"/>
     <child link="link6"/>
     <origin xyz="0 0.10666 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-4.71238898038469" upper="4.71238898038469" velocity="3.141592653589793" acceleration="12.566370614359172"/>
+    <limit lower="-4.71238898038469" upper="4.71238898038469" velocity="3.14" acceleration="12.566370614359172" jerk="125.66370614359172"/>
   </joint>
 </robot>

@@ -28,7 +28,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use crate::dh::{DhJointKind, DhRow};
 use crate::error::KinematicsError;
 use crate::jaka_c5;
-use crate::joint::JointLimits;
+use fieldtree_core::JointLimit;
 
 /// Up to eight joint vectors for one pose, without allocation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -130,7 +130,7 @@ pub struct C5Solver {
     d5: f64,
     d6: f64,
     theta_offsets: [f64; 6],
-    limits: [JointLimits; 6],
+    limits: [JointLimit; 6],
 }
 
 fn near(value: f64, expected: f64) -> bool {

@@ -5,7 +5,9 @@ use rand::{Rng, RngExt};
 
 use crate::error::KinematicsError;
 use crate::geometry::CollisionShape;
-use crate::joint::{Joint, JointKind};
+use fieldtree_core::JointLimits;
+
+use crate::joint::{Joint, JointKind, validate_limit};
 
 /// A rigid body of the chain.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,6 +55,9 @@ pub struct Chain {
     link_offset_is_identity: Vec<bool>,
     // The joints in the form the FK loop wants, precomputed once.
     steps: Vec<FkStep>,
+    // The joints' limits gathered once, so planners and timing borrow them
+    // instead of rebuilding them per query.
+    limits: JointLimits,
 }
 
 /// One joint as the FK loop uses it: the origin split into quaternion and
@@ -210,7 +215,7 @@ impl Chain {
                     value: joint.offset,
                 });
             }
-            joint.limits.validate(&joint.name)?;
+            validate_limit(&joint.limits, &joint.name)?;
         }
         let mut previous: Option<usize> = None;
         for link in &links {
@@ -248,9 +253,20 @@ impl Chain {
             .map(|l| l.offset == Isometry3::identity())
             .collect();
         let steps = joints.iter().map(FkStep::new).collect();
+        // Every joint passed `validate_limit` above, which rejects exactly what
+        // `JointLimits::new` rejects; the mapping is kept for the error's sake.
+        let limits = JointLimits::new(joints.iter().map(|j| j.limits).collect()).map_err(|e| {
+            KinematicsError::InvalidValue {
+                owner: format!("joint {}", joints[e.joint].name),
+                field: e.field,
+                value: e.value,
+                reason: e.reason,
+            }
+        })?;
         Ok(Chain {
             name: name.into(),
             steps,
+            limits,
             joints,
             links,
             tip_link,
@@ -276,6 +292,23 @@ impl Chain {
     /// Index of the tip link in [`Chain::links`].
     pub fn tip_link(&self) -> usize {
         self.tip_link
+    }
+
+    /// The limits of every actuated joint, base to tip: for a chain loaded
+    /// from a URDF, the URDF's `<limit>` elements (absent rates infinite).
+    ///
+    /// # Example
+    /// ```
+    /// let c5 = fieldtree_kinematics::jaka_c5::urdf_chain()?;
+    /// let limits = c5.joint_limits();
+    /// assert_eq!(limits.len(), 6);
+    /// assert!(limits.contains(&[0.0, 1.5, 0.0, 1.5, 0.0, 0.0]));
+    /// let bounds = limits.position_bounds::<6>().expect("six joints");
+    /// assert_eq!(bounds.upper[2], 3.05, "joint 3, from robots/jaka_c5.urdf");
+    /// # Ok::<(), fieldtree_kinematics::KinematicsError>(())
+    /// ```
+    pub fn joint_limits(&self) -> &JointLimits {
+        &self.limits
     }
 
     /// Number of actuated joints.

@@ -4,7 +4,9 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use crate::chain::{Chain, Link};
 use crate::error::KinematicsError;
-use crate::joint::{Joint, JointKind, JointLimits};
+use fieldtree_core::JointLimit;
+
+use crate::joint::{Joint, JointKind};
 
 /// Which Denavit–Hartenberg convention a table uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,7 +45,7 @@ pub struct DhRow {
     /// Revolute or prismatic.
     pub kind: DhJointKind,
     /// Limits of the joint variable.
-    pub limits: JointLimits,
+    pub limits: JointLimit,
 }
 
 impl DhRow {
@@ -71,7 +73,7 @@ impl DhRow {
     }
 
     /// A revolute row without a θ offset.
-    pub fn revolute(a: f64, alpha: f64, d: f64, limits: JointLimits) -> DhRow {
+    pub fn revolute(a: f64, alpha: f64, d: f64, limits: JointLimit) -> DhRow {
         DhRow {
             a,
             alpha,
@@ -112,11 +114,11 @@ impl Chain {
     ///
     /// # Example
     /// ```
-    /// use fieldtree_kinematics::{Chain, DhConvention, DhRow, JointLimits};
+    /// use fieldtree_kinematics::{Chain, DhConvention, DhRow, JointLimit};
     /// // A planar two-link arm, 0.4 m and 0.3 m.
     /// let rows = [
-    ///     DhRow::revolute(0.4, 0.0, 0.0, JointLimits::UNLIMITED),
-    ///     DhRow::revolute(0.3, 0.0, 0.0, JointLimits::UNLIMITED),
+    ///     DhRow::revolute(0.4, 0.0, 0.0, JointLimit::UNLIMITED),
+    ///     DhRow::revolute(0.3, 0.0, 0.0, JointLimit::UNLIMITED),
     /// ];
     /// let arm = Chain::from_dh("planar", DhConvention::Standard, &rows)?;
     /// let tip = arm.tip_pose(&[0.0, std::f64::consts::FRAC_PI_2])?;

@@ -1,15 +1,18 @@
 //! The JAKA C5 six-axis cobot: Table 4 of the RRT+APF paper read in the
-//! modified (Craig) DH convention, and the URDF written from it.
+//! modified (Craig) DH convention, and the URDF written from it. The URDF is
+//! the one source of the C5's joint limits: the DH model reads them from it.
 //!
 //! Why modified and not the standard matrix the paper prints: see
 //! `docs/kinematics.md` and the test `table4_is_modified_dh`.
 
 use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+use fieldtree_core::{JointLimit, JointLimits};
 
 use crate::chain::Chain;
 use crate::dh::{DhConvention, DhRow};
 use crate::error::KinematicsError;
-use crate::joint::JointLimits;
 
 /// `d1`: base to shoulder height along joint 1 (Table 4: 118.40 mm).
 pub const D1: f64 = 0.118_40;
@@ -24,38 +27,35 @@ pub const D5: f64 = 0.113_78;
 /// `d6`: joint 5 axis to the flange, along joint 6 (Table 4: 106.66 mm).
 pub const D6: f64 = 0.106_66;
 
-const DEG: f64 = PI / 180.0;
-
-/// Joint position ranges in radians, `(lower, upper)`, joints 1–6, from the
-/// JAKA C5 data sheet as recorded in `robots/jaka_c5.md`.
-pub const POSITION_LIMITS: [(f64, f64); 6] = [
-    (-270.0 * DEG, 270.0 * DEG),
-    (-85.0 * DEG, 265.0 * DEG),
-    (-175.0 * DEG, 175.0 * DEG),
-    (-85.0 * DEG, 265.0 * DEG),
-    (-270.0 * DEG, 270.0 * DEG),
-    (-270.0 * DEG, 270.0 * DEG),
-];
-/// Largest joint speed, rad/s, all joints (data sheet: 180 °/s).
-pub const VELOCITY_LIMIT: f64 = 180.0 * DEG;
-/// Largest joint acceleration, rad/s² (not published by JAKA; an assumed
-/// planning value, see `robots/jaka_c5.md`).
-pub const ACCELERATION_LIMIT: f64 = 720.0 * DEG;
-
-/// The limits of joint `index` (0-based).
-pub fn joint_limits(index: usize) -> JointLimits {
-    let (lower, upper) = POSITION_LIMITS[index];
-    JointLimits {
-        lower,
-        upper,
-        velocity: VELOCITY_LIMIT,
-        acceleration: ACCELERATION_LIMIT,
-    }
+/// The C5's joint limits, joints 1–6, read from [`URDF`]: the one place they
+/// are written (`robots/jaka_c5.urdf`; where each number comes from is in
+/// `robots/jaka_c5.md`). Parsed once per process.
+///
+/// # Example
+/// ```
+/// let limits = fieldtree_kinematics::jaka_c5::joint_limits();
+/// assert_eq!(limits.len(), 6);
+/// let joint2 = limits.joints()[1];
+/// assert_eq!((joint2.lower, joint2.upper), (-1.48, 4.62));
+/// assert_eq!(joint2.velocity, 3.14);
+/// ```
+pub fn joint_limits() -> JointLimits {
+    static LIMITS: OnceLock<JointLimits> = OnceLock::new();
+    LIMITS
+        .get_or_init(|| match urdf_chain() {
+            Ok(chain) => chain.joint_limits().clone(),
+            // The file is compiled in and loaded by the tests
+            // (`c5_urdf_and_dh_model_agree_on_every_frame`), so this arm is
+            // unreachable; it is spelled out to keep `expect` out of library
+            // code.
+            Err(error) => unreachable!("robots/jaka_c5.urdf does not load: {error}"),
+        })
+        .clone()
 }
 
 /// Table 4 as DH rows `(a, α, d)` in metres and radians, in the order the
 /// paper prints them (which is the modified convention's `a(i-1)`, `α(i-1)`,
-/// `di`).
+/// `di`), each with its joint's limits from [`joint_limits`].
 pub fn table4_rows() -> [DhRow; 6] {
     let raw = [
         (0.0, 0.0, D1),
@@ -65,9 +65,10 @@ pub fn table4_rows() -> [DhRow; 6] {
         (0.0, PI / 2.0, D5),
         (0.0, -PI / 2.0, D6),
     ];
-    let mut rows = [DhRow::revolute(0.0, 0.0, 0.0, JointLimits::UNLIMITED); 6];
+    let limits = joint_limits();
+    let mut rows = [DhRow::revolute(0.0, 0.0, 0.0, JointLimit::UNLIMITED); 6];
     for (i, (a, alpha, d)) in raw.into_iter().enumerate() {
-        rows[i] = DhRow::revolute(a, alpha, d, joint_limits(i));
+        rows[i] = DhRow::revolute(a, alpha, d, limits.joints()[i]);
     }
     rows
 }
@@ -83,7 +84,7 @@ pub fn table4_chain(convention: DhConvention) -> Result<Chain, KinematicsError> 
     Chain::from_dh("jaka_c5", convention, &table4_rows())
 }
 
-/// The C5 as a modified-DH chain with its joint limits: `base_link`,
+/// The C5 as a modified-DH chain with its joint limits (from [`URDF`]): `base_link`,
 /// `link1`…`link6` (the flange). No collision geometry; for that use
 /// [`urdf_chain`].
 ///

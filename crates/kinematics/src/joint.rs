@@ -1,6 +1,8 @@
-//! Joints of a serial chain and their limits.
+//! Joints of a serial chain, and the check of their limits.
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use fieldtree_core::JointLimit;
 
 use crate::error::KinematicsError;
 
@@ -15,75 +17,40 @@ pub enum JointKind {
     Prismatic,
 }
 
-/// Limits of one joint, in radians (revolute) or metres (prismatic), per
-/// second and per second squared. An absent limit is `f64::INFINITY`
-/// (lower position: `-f64::INFINITY`), never zero.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointLimits {
-    /// Lowest position.
-    pub lower: f64,
-    /// Highest position.
-    pub upper: f64,
-    /// Largest speed magnitude.
-    pub velocity: f64,
-    /// Largest acceleration magnitude.
-    pub acceleration: f64,
-}
-
-impl JointLimits {
-    /// No limit on position, speed or acceleration.
-    pub const UNLIMITED: JointLimits = JointLimits {
-        lower: f64::NEG_INFINITY,
-        upper: f64::INFINITY,
-        velocity: f64::INFINITY,
-        acceleration: f64::INFINITY,
+/// Rejects what [`JointLimit::first_invalid`] rejects (NaN anywhere,
+/// `lower > upper`, a rate limit that is not above zero), naming the joint
+/// and the field in this crate's error type.
+pub(crate) fn validate_limit(limit: &JointLimit, joint: &str) -> Result<(), KinematicsError> {
+    let Some((field, value)) = limit.first_invalid() else {
+        return Ok(());
     };
-
-    /// Whether `value` lies in `[lower, upper]`.
-    pub fn contains(&self, value: f64) -> bool {
-        value >= self.lower && value <= self.upper
-    }
-
-    /// `value` moved into `[lower, upper]`.
-    pub fn clamp(&self, value: f64) -> f64 {
-        value.max(self.lower).min(self.upper)
-    }
-
-    /// Rejects NaN anywhere, `lower > upper`, and non-positive speed or
-    /// acceleration bounds.
-    pub(crate) fn validate(&self, joint: &str) -> Result<(), KinematicsError> {
-        for (field, value) in [("lower limit", self.lower), ("upper limit", self.upper)] {
-            if value.is_nan() {
-                return Err(KinematicsError::NonFinite {
-                    owner: format!("joint {joint}"),
-                    field,
-                    value,
-                });
-            }
-        }
-        if self.lower > self.upper {
-            return Err(KinematicsError::InvalidValue {
-                owner: format!("joint {joint}"),
-                field: "lower limit",
-                value: self.lower,
-                reason: "above the upper limit",
-            });
-        }
-        for (field, value) in [
-            ("velocity limit", self.velocity),
-            ("acceleration limit", self.acceleration),
-        ] {
-            if value.is_nan() || value <= 0.0 {
-                return Err(KinematicsError::InvalidValue {
-                    owner: format!("joint {joint}"),
-                    field,
-                    value,
-                    reason: "must be positive (use infinity for no limit)",
-                });
-            }
-        }
-        Ok(())
-    }
+    let owner = format!("joint {joint}");
+    let field = match field {
+        "lower" => "lower limit",
+        "upper" => "upper limit",
+        "velocity" => "velocity limit",
+        "acceleration" => "acceleration limit",
+        _ => "jerk limit",
+    };
+    Err(match field {
+        "lower limit" | "upper limit" if value.is_nan() => KinematicsError::NonFinite {
+            owner,
+            field,
+            value,
+        },
+        "lower limit" | "upper limit" => KinematicsError::InvalidValue {
+            owner,
+            field,
+            value,
+            reason: "above the upper limit",
+        },
+        _ => KinematicsError::InvalidValue {
+            owner,
+            field,
+            value,
+            reason: "must be positive (use infinity for no limit)",
+        },
+    })
 }
 
 /// One actuated joint of a [`crate::Chain`].
@@ -105,8 +72,8 @@ pub struct Joint {
     /// Added to the joint value before the motion is applied (the DH
     /// `theta` or `d` offset); zero for URDF joints.
     pub offset: f64,
-    /// Position, speed and acceleration limits.
-    pub limits: JointLimits,
+    /// Position, speed, acceleration and jerk limits.
+    pub limits: JointLimit,
 }
 
 impl Joint {

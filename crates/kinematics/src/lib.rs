@@ -55,4 +55,5 @@ pub use chain::{Chain, ChainFrames, Link};
 pub use dh::{DhConvention, DhJointKind, DhRow};
 pub use error::KinematicsError;
 pub use geometry::{CollisionGeometry, CollisionShape};
-pub use joint::{Joint, JointKind, JointLimits};
+pub use fieldtree_core::{JointLimit, JointLimits};
+pub use joint::{Joint, JointKind};

@@ -12,7 +12,9 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use crate::chain::{Chain, Link};
 use crate::error::KinematicsError;
 use crate::geometry::{CollisionGeometry, CollisionShape};
-use crate::joint::{Joint, JointKind, JointLimits};
+use fieldtree_core::JointLimit;
+
+use crate::joint::{Joint, JointKind, validate_limit};
 
 fn finite3(owner: &str, field: &'static str, v: [f64; 3]) -> Result<Vector3<f64>, KinematicsError> {
     for value in v {
@@ -205,7 +207,7 @@ fn limit_is_absent(limit: &urdf_rs::JointLimit) -> bool {
     limit.lower == 0.0 && limit.upper == 0.0 && limit.velocity == 0.0
 }
 
-fn joint_limits(joint: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimits, KinematicsError> {
+fn joint_limits(joint: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimit, KinematicsError> {
     let limit = &joint.limit;
     let absent = limit_is_absent(limit);
     let (lower, upper) = match kind {
@@ -229,11 +231,12 @@ fn joint_limits(joint: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimits, 
     } else {
         limit.velocity
     };
-    let limits = JointLimits {
+    let limits = JointLimit {
         lower,
         upper,
         velocity,
         acceleration: limit.acceleration,
+        jerk: limit.jerk,
     };
     if velocity.is_nan() {
         return Err(KinematicsError::NonFinite {
@@ -242,7 +245,7 @@ fn joint_limits(joint: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimits, 
             value: velocity,
         });
     }
-    limits.validate(&joint.name)?;
+    validate_limit(&limits, &joint.name)?;
     Ok(limits)
 }
 

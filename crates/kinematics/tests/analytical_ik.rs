@@ -4,7 +4,7 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use fieldtree_kinematics::analytical::{AnalyticalIkError, C5Solver};
-use fieldtree_kinematics::{Chain, DhConvention, JointLimits, KinematicsError, jaka_c5};
+use fieldtree_kinematics::{Chain, DhConvention, JointLimit, KinematicsError, jaka_c5};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -90,7 +90,7 @@ fn round_trips_on_1000_reachable_poses_every_branch_verified() {
 fn a_generic_pose_has_eight_branches() {
     let mut rows = jaka_c5::table4_rows();
     for row in &mut rows {
-        row.limits = JointLimits::UNLIMITED;
+        row.limits = JointLimit::UNLIMITED;
     }
     let chain = Chain::from_dh("c5 unlimited", DhConvention::Modified, &rows).unwrap();
     let solver = C5Solver::from_modified_dh(&rows).unwrap();
@@ -115,7 +115,7 @@ fn general_c5_pattern_with_offsets() {
     rows[2].d = -0.02;
     for (i, row) in rows.iter_mut().enumerate() {
         row.theta_offset = 0.1 * (i as f64 + 1.0) - 0.35;
-        row.limits = JointLimits::UNLIMITED;
+        row.limits = JointLimit::UNLIMITED;
     }
     let chain = Chain::from_dh("variant", DhConvention::Modified, &rows).unwrap();
     let solver = C5Solver::from_modified_dh(&rows).unwrap();

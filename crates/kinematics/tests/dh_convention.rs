@@ -3,7 +3,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use fieldtree_kinematics::{Chain, DhConvention, DhRow, JointLimits, jaka_c5};
+use fieldtree_kinematics::{Chain, DhConvention, DhRow, JointLimit, jaka_c5};
 use nalgebra::{Matrix4, Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -115,7 +115,7 @@ fn rows_from(params: &[(f64, f64, f64, f64)]) -> Vec<DhRow> {
         .iter()
         .map(|&(a, alpha, d, offset)| DhRow {
             theta_offset: offset,
-            ..DhRow::revolute(a, alpha, d, JointLimits::UNLIMITED)
+            ..DhRow::revolute(a, alpha, d, JointLimit::UNLIMITED)
         })
         .collect()
 }

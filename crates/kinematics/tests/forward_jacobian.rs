@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use fieldtree_kinematics::{Chain, DhConvention, DhRow, JointLimits, KinematicsError, jaka_c5};
+use fieldtree_kinematics::{Chain, DhConvention, DhRow, JointLimit, KinematicsError, jaka_c5};
 use nalgebra::{Isometry3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -53,17 +53,17 @@ fn c5_jacobian_matches_finite_differences() {
 fn mixed_chain_jacobian_matches_finite_differences() {
     // Standard DH, a prismatic joint and θ offsets: the other code paths.
     let rows = [
-        DhRow::revolute(0.1, PI / 2.0, 0.3, JointLimits::UNLIMITED),
+        DhRow::revolute(0.1, PI / 2.0, 0.3, JointLimit::UNLIMITED),
         DhRow {
             kind: fieldtree_kinematics::DhJointKind::Prismatic,
             theta_offset: 0.4,
-            ..DhRow::revolute(0.05, -PI / 2.0, 0.2, JointLimits::UNLIMITED)
+            ..DhRow::revolute(0.05, -PI / 2.0, 0.2, JointLimit::UNLIMITED)
         },
         DhRow {
             theta_offset: -0.7,
-            ..DhRow::revolute(0.3, 0.3, 0.0, JointLimits::UNLIMITED)
+            ..DhRow::revolute(0.3, 0.3, 0.0, JointLimit::UNLIMITED)
         },
-        DhRow::revolute(0.0, PI / 2.0, 0.15, JointLimits::UNLIMITED),
+        DhRow::revolute(0.0, PI / 2.0, 0.15, JointLimit::UNLIMITED),
     ];
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     for convention in [DhConvention::Standard, DhConvention::Modified] {

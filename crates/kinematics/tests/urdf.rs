@@ -8,6 +8,48 @@ use nalgebra::{Matrix3, Matrix4, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// Every C5 bound in robots/jaka_c5.urdf is the narrower of the two sources
+/// recorded in robots/jaka_c5.md: the JAKA data sheet (degrees) and JAKA's own
+/// ROS 2 URDF (jaka_ros2, src/jaka_description/urdf/jaka_c5.urdf, radians).
+/// The DH model takes the same limits (it reads them from the URDF).
+// 3.14 below is JAKA's published velocity limit, not an approximation of π.
+#[allow(clippy::approx_constant)]
+#[test]
+fn c5_limits_are_the_narrower_of_data_sheet_and_jaka_urdf() {
+    let deg = PI / 180.0;
+    let data_sheet = [
+        (-270.0 * deg, 270.0 * deg),
+        (-85.0 * deg, 265.0 * deg),
+        (-175.0 * deg, 175.0 * deg),
+        (-85.0 * deg, 265.0 * deg),
+        (-270.0 * deg, 270.0 * deg),
+        (-270.0 * deg, 270.0 * deg),
+    ];
+    let jaka_urdf = [
+        (-6.28, 6.28),
+        (-1.48, 4.62),
+        (-3.05, 3.05),
+        (-1.48, 4.62),
+        (-6.28, 6.28),
+        (-6.28, 6.28),
+    ];
+    let (data_sheet_velocity, jaka_urdf_velocity) = (180.0 * deg, 3.14);
+    let limits = jaka_c5::joint_limits();
+    assert_eq!(limits.len(), 6);
+    for (i, limit) in limits.joints().iter().enumerate() {
+        let (sheet, jaka) = (data_sheet[i], jaka_urdf[i]);
+        // The file stores decimal text; 1e-14 rad absorbs the degree conversion.
+        assert!((limit.lower - sheet.0.max(jaka.0)).abs() < 1e-14, "joint {}", i + 1);
+        assert!((limit.upper - sheet.1.min(jaka.1)).abs() < 1e-14, "joint {}", i + 1);
+        assert_eq!(limit.velocity, data_sheet_velocity.min(jaka_urdf_velocity));
+        // Assumptions recorded in robots/jaka_c5.md (JAKA publishes neither).
+        assert_eq!(limit.acceleration, 4.0 * PI);
+        assert_eq!(limit.jerk, 40.0 * PI);
+    }
+    assert_eq!(jaka_c5::chain().joint_limits(), &limits);
+    assert_eq!(jaka_c5::urdf_chain().unwrap().joint_limits(), &limits);
+}
+
 #[test]
 fn c5_urdf_and_dh_model_agree_on_every_frame() {
     let from_urdf = jaka_c5::urdf_chain().unwrap();
@@ -102,7 +144,7 @@ const MIXED: &str = r#"<robot name="mixed" version="1.2">
     <parent link="base"/><child link="a"/>
     <origin xyz="0 0 0.2" rpy="0 0 0.5"/>
     <axis xyz="0 0 2"/>
-    <limit lower="-3" upper="3" effort="1" velocity="2" acceleration="5"/>
+    <limit lower="-3" upper="3" effort="1" velocity="2" acceleration="5" jerk="50"/>
   </joint>
   <joint name="lift" type="prismatic">
     <parent link="a"/><child link="b"/>
@@ -146,6 +188,12 @@ fn general_chain_matches_literal_matrix_product() {
     );
     assert_eq!(chain.joints()[0].limits.acceleration, 5.0);
     assert_eq!(chain.joints()[1].limits.acceleration, f64::INFINITY);
+    assert_eq!(chain.joints()[0].limits.jerk, 50.0);
+    assert_eq!(chain.joints()[1].limits.jerk, f64::INFINITY);
+    assert_eq!(
+        chain.joint_limits().joints(),
+        chain.joints().iter().map(|j| j.limits).collect::<Vec<_>>()
+    );
     assert_eq!(chain.joints()[2].limits.lower, f64::NEG_INFINITY);
 
     let fixed = |xyz: [f64; 3], rpy: [f64; 3]| {
