@@ -54,6 +54,6 @@ mod urdf;
 pub use chain::{Chain, ChainFrames, Link};
 pub use dh::{DhConvention, DhJointKind, DhRow};
 pub use error::KinematicsError;
-pub use geometry::{CollisionGeometry, CollisionShape};
 pub use fieldtree_core::{JointLimit, JointLimits};
+pub use geometry::{CollisionGeometry, CollisionShape};
 pub use joint::{Joint, JointKind};

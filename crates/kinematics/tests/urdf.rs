@@ -39,8 +39,16 @@ fn c5_limits_are_the_narrower_of_data_sheet_and_jaka_urdf() {
     for (i, limit) in limits.joints().iter().enumerate() {
         let (sheet, jaka) = (data_sheet[i], jaka_urdf[i]);
         // The file stores decimal text; 1e-14 rad absorbs the degree conversion.
-        assert!((limit.lower - sheet.0.max(jaka.0)).abs() < 1e-14, "joint {}", i + 1);
-        assert!((limit.upper - sheet.1.min(jaka.1)).abs() < 1e-14, "joint {}", i + 1);
+        assert!(
+            (limit.lower - sheet.0.max(jaka.0)).abs() < 1e-14,
+            "joint {}",
+            i + 1
+        );
+        assert!(
+            (limit.upper - sheet.1.min(jaka.1)).abs() < 1e-14,
+            "joint {}",
+            i + 1
+        );
         assert_eq!(limit.velocity, data_sheet_velocity.min(jaka_urdf_velocity));
         // Assumptions recorded in robots/jaka_c5.md (JAKA publishes neither).
         assert_eq!(limit.acceleration, 4.0 * PI);
