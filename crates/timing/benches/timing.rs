@@ -9,7 +9,6 @@ use fieldtree_timing::{
     BlendOptions, GeometricPath, JointLimits, JointPath, JointState, TimeOptimalOptions,
     blend_corners, s_curve, time_optimal, trapezoidal,
 };
-use nalgebra::DVector;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -17,23 +16,20 @@ use rand_chacha::ChaCha8Rng;
 /// kept inside ±2.5 rad (within every C5 joint range).
 fn fifty_waypoint_path() -> JointPath {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let mut q = vec![0.0; 6];
-    let mut rows = vec![q.clone()];
+    let mut q = [0.0; 6];
+    let mut states = vec![q];
     for _ in 1..50 {
         for v in &mut q {
             *v = (*v + rng.random_range(-0.4..0.4f64)).clamp(-2.5, 2.5);
         }
-        rows.push(q.clone());
+        states.push(q);
     }
-    JointPath::from_rows(&rows).unwrap()
+    JointPath::from_states(&states).unwrap()
 }
 
+/// The C5's limits from robots/jaka_c5.urdf (3.14 rad/s, 4π rad/s², 40π rad/s³).
 fn c5_limits() -> JointLimits {
-    JointLimits::new(
-        DVector::from_element(6, std::f64::consts::PI),
-        DVector::from_element(6, 4.0 * std::f64::consts::PI),
-    )
-    .unwrap()
+    fieldtree_kinematics::jaka_c5::joint_limits()
 }
 
 fn parameterisation(c: &mut Criterion) {
@@ -52,9 +48,8 @@ fn parameterisation(c: &mut Criterion) {
     group.bench_function("trapezoidal", |b| {
         b.iter(|| trapezoidal(black_box(&path), &limits).unwrap())
     });
-    let jerk = DVector::from_element(6, 40.0 * std::f64::consts::PI);
     group.bench_function("s_curve", |b| {
-        b.iter(|| s_curve(black_box(&path), &limits, &jerk).unwrap())
+        b.iter(|| s_curve(black_box(&path), &limits).unwrap())
     });
     group.bench_function("blend_corners", |b| {
         b.iter(|| {

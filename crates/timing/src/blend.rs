@@ -2,11 +2,10 @@
 //! trajectory generation for path following with bounded acceleration and velocity", 2012),
 //! with a bounded deviation and a re-check of everything against the caller's validity check.
 
-use nalgebra::DVector;
-
 use crate::error::{TimingError, fmt_value};
 use crate::geometry::{GeometricPath, MIN_SEGMENT_LENGTH, Segment};
 use crate::path::JointPath;
+use crate::slices::{add_scaled_into, direction_into, distance, norm};
 
 /// Corners turning by less than this (rad) are treated as straight: passed through
 /// without a blend and without a stop.
@@ -45,11 +44,15 @@ impl BlendOptions {
     }
 }
 
-/// A blend at one interior waypoint.
+/// A blend at one interior waypoint; its arc's three vectors are in the blend store.
+#[derive(Debug, Clone, Copy)]
 struct Blend {
     /// Distance from the waypoint, along each adjacent segment, where the arc starts or ends.
     reach: f64,
-    arc: Segment,
+    radius: f64,
+    angle: f64,
+    /// Offset of the arc's centre, x axis and y axis in the store.
+    offset: usize,
 }
 
 /// Replaces each corner of `path` by a circular arc tangent to both adjacent segments, so
@@ -61,21 +64,20 @@ struct Blend {
 /// the arc comes within δ = `max_deviation` of the waypoint and adjacent blends never overlap.
 /// Straight-through waypoints get no arc; reversals (α ≈ 180°) become stops.
 ///
-/// Validity: every input segment is checked with `motion_valid` first. Then every piece of
-/// the blended path is checked: the straight remainders directly, each arc as a chain of
-/// chords within [`BlendOptions::arc_check_tolerance`] of it. A rejected arc is retried with
-/// half the deviation, [`BlendOptions::retries`] times, and then that corner is left sharp
-/// (a stop). Repeated waypoints are skipped.
+/// Validity: `motion_valid(a, b)` is asked whether the straight joint-space motion from
+/// state `a` to state `b` (one value per joint each) is valid. Every input segment is checked
+/// first. Then every piece of the blended path is checked: the straight remainders directly,
+/// each arc as a chain of chords within [`BlendOptions::arc_check_tolerance`] of it. A
+/// rejected arc is retried with half the deviation, [`BlendOptions::retries`] times, and then
+/// that corner is left sharp (a stop). Repeated waypoints are skipped.
 ///
 /// ```
 /// use fieldtree_timing::{BlendOptions, JointPath, blend_corners};
-/// use nalgebra::DVector;
 ///
-/// let path = JointPath::from_rows(&[vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 1.0]])?;
+/// let path = JointPath::from_states(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])?;
 /// let blended = blend_corners(&path, BlendOptions::with_max_deviation(0.1), |_, _| true)?;
 /// assert_eq!(blended.stop_count(), 0);
-/// let corner = DVector::from_vec(vec![1.0, 0.0]);
-/// assert!(blended.distance_to(&corner) <= 0.1 + 1e-12);
+/// assert!(blended.distance_to(&[1.0, 0.0]) <= 0.1 + 1e-12);
 /// # Ok::<(), fieldtree_timing::TimingError>(())
 /// ```
 ///
@@ -89,7 +91,7 @@ pub fn blend_corners<F>(
     mut motion_valid: F,
 ) -> Result<GeometricPath, TimingError>
 where
-    F: FnMut(&DVector<f64>, &DVector<f64>) -> bool,
+    F: FnMut(&[f64], &[f64]) -> bool,
 {
     if !(options.max_deviation.is_finite() && options.max_deviation >= 0.0) {
         return Err(TimingError::InvalidParameter {
@@ -105,42 +107,50 @@ where
             expected: "finite and > 0",
         });
     }
-    for (segment, w) in path.waypoints().windows(2).enumerate() {
-        if !motion_valid(&w[0], &w[1]) {
+    let n = path.joint_count();
+    let waypoint = |i: usize| &path.as_flat()[i * n..(i + 1) * n];
+    for segment in 0..path.waypoint_count() - 1 {
+        if !motion_valid(waypoint(segment), waypoint(segment + 1)) {
             return Err(TimingError::InvalidInputSegment { segment });
         }
     }
-    // Distinct consecutive waypoints only: a repeat has no direction to blend.
-    let mut points: Vec<&DVector<f64>> = vec![path.start()];
-    for q in &path.waypoints()[1..] {
-        if (q - points[points.len() - 1]).norm() > MIN_SEGMENT_LENGTH {
-            points.push(q);
+    // Distinct consecutive waypoints only (as indices): a repeat has no direction to blend.
+    let mut points: Vec<usize> = Vec::with_capacity(path.waypoint_count());
+    points.push(0);
+    for i in 1..path.waypoint_count() {
+        if distance(waypoint(i), waypoint(points[points.len() - 1])) > MIN_SEGMENT_LENGTH {
+            points.push(i);
         }
     }
-    let mut geometry = GeometricPath {
-        start: path.start().clone(),
-        end: path.end().clone(),
-        segments: Vec::new(),
-        stops: Vec::new(),
-    };
+    let mut geometry = GeometricPath::empty(path.start(), path.end(), 2 * points.len());
     if points.len() < 2 {
         return Ok(geometry);
     }
 
+    // Scratch vectors, allocated once for the whole path: directions in and out, the
+    // candidate arc (centre, x axis, y axis), two chord ends and two line ends.
+    let mut scratch = vec![0.0; 9 * n];
+    let (dir_in, rest) = scratch.split_at_mut(n);
+    let (dir_out, rest) = rest.split_at_mut(n);
+    let (arc, rest) = rest.split_at_mut(3 * n);
+    let (first, rest) = rest.split_at_mut(n);
+    let (second, rest) = rest.split_at_mut(n);
+    let (sum, _) = rest.split_at_mut(n);
+
     // blends[i] is the blend at points[i] (None at the ends and at sharp or straight corners);
-    // straight[i] says the corner needs neither blend nor stop.
-    let mut blends: Vec<Option<Blend>> = (0..points.len()).map(|_| None).collect();
+    // straight[i] says the corner needs neither blend nor stop. Accepted arcs' vectors go to
+    // `store`, 3n values each.
+    let mut blends: Vec<Option<Blend>> = vec![None; points.len()];
     let mut straight = vec![false; points.len()];
+    let mut store: Vec<f64> = Vec::with_capacity(3 * n * points.len());
     for i in 1..points.len() - 1 {
-        let incoming = points[i] - points[i - 1];
-        let outgoing = points[i + 1] - points[i];
-        let (len_in, len_out) = (incoming.norm(), outgoing.norm());
-        let (dir_in, dir_out) = (incoming / len_in, outgoing / len_out);
+        let corner = waypoint(points[i]);
+        let len_in = direction_into(dir_in, waypoint(points[i - 1]), corner);
+        let len_out = direction_into(dir_out, corner, waypoint(points[i + 1]));
         // 2·atan2(|a − b|, |a + b|) keeps full precision near 0 and near π, unlike acos.
-        let turn = 2.0
-            * (&dir_out - &dir_in)
-                .norm()
-                .atan2((&dir_out + &dir_in).norm());
+        add_scaled_into(first, dir_out, dir_in, -1.0);
+        add_scaled_into(sum, dir_out, dir_in, 1.0);
+        let turn = 2.0 * norm(first).atan2(norm(sum));
         if turn < STRAIGHT_ANGLE {
             straight[i] = true;
             continue;
@@ -153,18 +163,32 @@ where
             if deviation <= 0.0 {
                 break;
             }
-            let Some(blend) = circular_blend(
-                points[i],
-                &dir_in,
-                &dir_out,
+            let Some((reach, radius)) = circular_blend(
+                corner,
+                dir_in,
+                dir_out,
                 turn,
                 0.5 * len_in.min(len_out),
                 deviation,
+                arc,
             ) else {
                 break;
             };
-            if arc_is_valid(&blend.arc, options.arc_check_tolerance, &mut motion_valid) {
-                blends[i] = Some(blend);
+            let candidate = arc_view(arc, n, radius, turn);
+            if arc_is_valid(
+                candidate,
+                options.arc_check_tolerance,
+                &mut motion_valid,
+                first,
+                second,
+            ) {
+                blends[i] = Some(Blend {
+                    reach,
+                    radius,
+                    angle: turn,
+                    offset: store.len(),
+                });
+                store.extend_from_slice(arc);
                 break;
             }
             deviation *= 0.5;
@@ -172,45 +196,64 @@ where
     }
 
     for k in 0..points.len() - 1 {
-        let (a, b) = (points[k], points[k + 1]);
-        let direction = (b - a) / (b - a).norm();
-        let start = match &blends[k] {
-            Some(blend) => a + &direction * blend.reach,
-            None => a.clone(),
-        };
-        let end = match &blends[k + 1] {
-            Some(blend) => b - &direction * blend.reach,
-            None => b.clone(),
-        };
+        let (a, b) = (waypoint(points[k]), waypoint(points[k + 1]));
+        direction_into(dir_in, a, b);
+        match &blends[k] {
+            Some(blend) => add_scaled_into(first, a, dir_in, blend.reach),
+            None => first.copy_from_slice(a),
+        }
+        match &blends[k + 1] {
+            Some(blend) => add_scaled_into(second, b, dir_in, -blend.reach),
+            None => second.copy_from_slice(b),
+        }
         let stop_here = k == 0 || (blends[k].is_none() && !straight[k]);
         let mut first_of_segment = true;
-        if let Some(line) = Segment::line(start.clone(), end.clone()) {
-            if !motion_valid(&start, &end) {
+        if distance(first, second) > MIN_SEGMENT_LENGTH {
+            if !motion_valid(first, second) {
                 // A sub-segment of a segment that passed: the check is not monotone along
                 // segments, which the blend cannot work around.
                 return Err(TimingError::InvalidInputSegment { segment: k });
             }
-            geometry.segments.push(line);
-            geometry.stops.push(stop_here);
+            geometry.push_line(first, second, stop_here);
             first_of_segment = false;
         }
         if let Some(blend) = &blends[k + 1] {
-            geometry.segments.push(blend.arc.clone());
-            geometry.stops.push(first_of_segment && stop_here);
+            geometry.push_arc(
+                &store[blend.offset..blend.offset + 3 * n],
+                blend.radius,
+                blend.angle,
+                first_of_segment && stop_here,
+            );
         }
     }
     Ok(geometry)
 }
 
-/// The Kunz–Stilman arc at `corner`, or `None` when it would be degenerate.
+/// An arc's view of its three vectors, laid out centre, x axis, y axis.
+fn arc_view(vectors: &[f64], n: usize, radius: f64, angle: f64) -> Segment<'_> {
+    let (center, rest) = vectors.split_at(n);
+    let (x_axis, y_axis) = rest.split_at(n);
+    Segment::Arc {
+        center,
+        x_axis,
+        y_axis,
+        radius,
+        angle,
+    }
+}
+
+/// The Kunz–Stilman arc at `corner` written into `arc` (centre, x axis, y axis), returning
+/// its reach and radius, or `None` when it would be degenerate.
 fn circular_blend(
-    corner: &DVector<f64>,
-    dir_in: &DVector<f64>,
-    dir_out: &DVector<f64>,
+    corner: &[f64],
+    dir_in: &[f64],
+    dir_out: &[f64],
     turn: f64,
     half_segment: f64,
     deviation: f64,
-) -> Option<Blend> {
+    arc: &mut [f64],
+) -> Option<(f64, f64)> {
+    let n = corner.len();
     let half = 0.5 * turn;
     // 1 − cos(α/2) = 2 sin²(α/4), without cancellation for small turns.
     let one_minus_cos = 2.0 * (0.25 * turn).sin().powi(2);
@@ -219,44 +262,50 @@ fn circular_blend(
     if !(radius.is_finite() && radius > MIN_SEGMENT_LENGTH && reach > MIN_SEGMENT_LENGTH) {
         return None;
     }
-    let bisector = dir_out - dir_in;
-    let center = corner + bisector.normalize() * (radius / half.cos());
-    let arc_start = corner - dir_in * reach;
-    let x_axis = (&arc_start - &center) / radius;
-    Some(Blend {
-        reach,
-        arc: Segment::Arc {
-            center,
-            x_axis,
-            y_axis: dir_in.clone(),
-            radius,
-            angle: turn,
-        },
-    })
+    let (center, rest) = arc.split_at_mut(n);
+    let (x_axis, y_axis) = rest.split_at_mut(n);
+    // The bisector (dir_out − dir_in), normalised, in y_axis for now.
+    add_scaled_into(y_axis, dir_out, dir_in, -1.0);
+    let bisector_norm = norm(y_axis);
+    let to_center = radius / half.cos();
+    for j in 0..n {
+        center[j] = corner[j] + (y_axis[j] / bisector_norm) * to_center;
+        let arc_start = corner[j] - dir_in[j] * reach;
+        x_axis[j] = (arc_start - center[j]) / radius;
+    }
+    y_axis.copy_from_slice(dir_in);
+    Some((reach, radius))
 }
 
-/// Checks an arc as a chain of chords whose sagitta is at most `tolerance`.
-fn arc_is_valid<F>(arc: &Segment, tolerance: f64, motion_valid: &mut F) -> bool
+/// Checks an arc as a chain of chords whose sagitta is at most `tolerance`, with `previous`
+/// and `next` as the chord-end buffers.
+fn arc_is_valid<F>(
+    arc: Segment<'_>,
+    tolerance: f64,
+    motion_valid: &mut F,
+    previous: &mut [f64],
+    next: &mut [f64],
+) -> bool
 where
-    F: FnMut(&DVector<f64>, &DVector<f64>) -> bool,
+    F: FnMut(&[f64], &[f64]) -> bool,
 {
     let Segment::Arc { radius, angle, .. } = arc else {
         return true;
     };
     // A chord spanning φ rad of a radius-r arc strays r(1 − cos(φ/2)) from it.
-    let max_step = if tolerance >= *radius {
-        *angle
+    let max_step = if tolerance >= radius {
+        angle
     } else {
         2.0 * (1.0 - tolerance / radius).acos()
     };
     let chords = (angle / max_step).ceil().clamp(1.0, 1e6) as usize;
-    let mut previous = arc.position(0.0);
+    arc.position_into(0.0, previous);
     for k in 1..=chords {
-        let next = arc.position(arc.length() * k as f64 / chords as f64);
-        if !motion_valid(&previous, &next) {
+        arc.position_into(arc.length() * k as f64 / chords as f64, next);
+        if !motion_valid(previous, next) {
             return false;
         }
-        previous = next;
+        previous.copy_from_slice(next);
     }
     true
 }

@@ -12,8 +12,9 @@
 //! On straight segments q' is constant and q'' = 0, so both terms vanish and the end values
 //! are exact bounds.
 
-use crate::geometry::Segment;
-use crate::limits::JointLimits;
+use fieldtree_core::JointLimits;
+
+use crate::geometry::GeometricPath;
 use crate::trajectory::Piece;
 
 /// Largest (bound on |q̇ᵢ|) / vᵢ and (bound on |q̈ᵢ|) / aᵢ over all joints and pieces. Both at
@@ -24,19 +25,19 @@ use crate::trajectory::Piece;
 const CHECK_SUBDIVISIONS: usize = 4;
 
 pub(crate) fn limit_ratios(
-    segments: &[Segment],
+    path: &GeometricPath,
     pieces: &[Piece],
     limits: &JointLimits,
 ) -> (f64, f64) {
     let m = CHECK_SUBDIVISIONS;
-    let n = limits.joint_count();
+    let n = limits.len();
     let mut tangent = vec![vec![0.0; n]; m + 1];
     let mut curvature = vec![vec![0.0; n]; m + 1];
     let mut x = [0.0; CHECK_SUBDIVISIONS + 1];
     let mut velocity_ratio: f64 = 0.0;
     let mut acceleration_ratio: f64 = 0.0;
     for piece in pieces {
-        let segment = &segments[piece.segment];
+        let segment = path.view(piece.segment);
         let x_start = piece.speed_start * piece.speed_start;
         let x_end = piece.speed_end * piece.speed_end;
         // x = ṡ² is linear in s on a piece.
@@ -66,10 +67,11 @@ pub(crate) fn limit_ratios(
                 speed_sq = speed_sq.max(d1 * d1 * x);
                 acceleration = acceleration.max((d1 * u + d2 * x).abs());
             }
+            let limit = &limits.joints()[j];
             velocity_ratio =
-                velocity_ratio.max((speed_sq + velocity_slack).sqrt() / limits.velocity()[j]);
-            acceleration_ratio = acceleration_ratio
-                .max((acceleration + acceleration_slack) / limits.acceleration()[j]);
+                velocity_ratio.max((speed_sq + velocity_slack).sqrt() / limit.velocity);
+            acceleration_ratio =
+                acceleration_ratio.max((acceleration + acceleration_slack) / limit.acceleration);
         }
     }
     (velocity_ratio, acceleration_ratio)

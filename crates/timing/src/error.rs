@@ -9,9 +9,8 @@ use thiserror::Error;
 ///
 /// ```
 /// use fieldtree_timing::{JointPath, TimingError};
-/// use nalgebra::DVector;
 ///
-/// let err = JointPath::new(vec![DVector::from_vec(vec![0.0, f64::NAN])]).unwrap_err();
+/// let err = JointPath::from_states(&[[0.0, f64::NAN]]).unwrap_err();
 /// assert_eq!(err, TimingError::NonFiniteWaypoint { waypoint: 0, joint: 1, value: f64::NAN.to_string() });
 /// ```
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -45,26 +44,32 @@ pub enum TimingError {
         /// The rejected value, formatted (NaN does not compare equal to itself).
         value: String,
     },
-    /// A limit vector's length differs from the path's joint count.
+    /// The joint limits (or a limit list) have a different joint count from the path's.
     #[error("{field} limits have {found} joints, the path has {expected}")]
     LimitDimension {
-        /// `"velocity"`, `"acceleration"` or `"jerk"`.
+        /// `"joint"` for a [`fieldtree_core::JointLimits`], `"acceleration"` for
+        /// [`crate::rate_limits`]' second list.
         field: &'static str,
         /// The path's joint count.
         expected: usize,
         /// The limit vector's length.
         found: usize,
     },
-    /// A limit is zero, negative or not finite.
+    /// A velocity or acceleration limit is zero, negative or not finite: timing needs a
+    /// finite rate limit on every joint.
     #[error("{field} limit of joint {joint} must be finite and > 0, got {value}")]
     InvalidLimit {
-        /// `"velocity"`, `"acceleration"` or `"jerk"`.
+        /// `"velocity"` or `"acceleration"`.
         field: &'static str,
         /// Joint index.
         joint: usize,
         /// The rejected value, formatted.
         value: String,
     },
+    /// [`fieldtree_core::JointLimits::new`] rejected a limit (NaN, lower above upper, or a
+    /// rate that is not above zero), naming the joint, field and value.
+    #[error(transparent)]
+    Limits(#[from] fieldtree_core::LimitError),
     /// A scalar parameter is out of its documented range.
     #[error("parameter {field} = {value} is out of range: {expected}")]
     InvalidParameter {

@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use crate::error::TimingError;
-use crate::trajectory::Trajectory;
+use crate::trajectory::{JointState, Trajectory};
 
 /// One sampled state in the JSON export.
 #[derive(Serialize)]
@@ -54,10 +54,9 @@ fn csv_field(name: &str) -> String {
 /// rad/s². Joint names containing commas, quotes or newlines are quoted.
 ///
 /// ```
-/// use fieldtree_timing::{DEFAULT_CONTROL_PERIOD, JointLimits, JointPath, to_csv, trapezoidal};
-/// use nalgebra::DVector;
-/// let path = JointPath::from_rows(&[vec![0.0], vec![1.0]])?;
-/// let limits = JointLimits::new(DVector::from_element(1, 1.0), DVector::from_element(1, 1.0))?;
+/// use fieldtree_timing::{DEFAULT_CONTROL_PERIOD, JointPath, rate_limits, to_csv, trapezoidal};
+/// let path = JointPath::from_states(&[[0.0], [1.0]])?;
+/// let limits = rate_limits(&[1.0], &[1.0])?;
 /// let csv = to_csv(&trapezoidal(&path, &limits)?, &["joint_1"], DEFAULT_CONTROL_PERIOD)?;
 /// assert!(csv.starts_with("time,joint_1_position,joint_1_velocity,joint_1_acceleration\n"));
 /// # Ok::<(), fieldtree_timing::TimingError>(())
@@ -72,7 +71,8 @@ pub fn to_csv(
     period: f64,
 ) -> Result<String, TimingError> {
     check_names(trajectory, joint_names)?;
-    let samples = trajectory.sample_at_period(period)?;
+    let times = trajectory.sample_times(period)?;
+    let mut state = JointState::zeros(trajectory.joint_count());
     let mut out = String::from("time");
     for suffix in ["position", "velocity", "acceleration"] {
         for name in joint_names {
@@ -81,11 +81,12 @@ pub fn to_csv(
         }
     }
     out.push('\n');
-    for (t, state) in &samples {
+    for t in times {
+        trajectory.sample_into(t, &mut state)?;
         // `{:?}` prints the shortest text that parses back to the same f64.
         out.push_str(&format!("{t:?}"));
-        for vector in [&state.position, &state.velocity, &state.acceleration] {
-            for v in vector.iter() {
+        for vector in [state.position(), state.velocity(), state.acceleration()] {
+            for v in vector {
                 out.push_str(&format!(",{v:?}"));
             }
         }
@@ -98,10 +99,9 @@ pub fn to_csv(
 /// acceleration}]}` with the samples at [`Trajectory::sample_times`]`(period)`.
 ///
 /// ```
-/// use fieldtree_timing::{JointLimits, JointPath, to_json, trapezoidal};
-/// use nalgebra::DVector;
-/// let path = JointPath::from_rows(&[vec![0.0], vec![1.0]])?;
-/// let limits = JointLimits::new(DVector::from_element(1, 1.0), DVector::from_element(1, 1.0))?;
+/// use fieldtree_timing::{JointPath, rate_limits, to_json, trapezoidal};
+/// let path = JointPath::from_states(&[[0.0], [1.0]])?;
+/// let limits = rate_limits(&[1.0], &[1.0])?;
 /// let json = to_json(&trapezoidal(&path, &limits)?, &["joint_1"], 0.008)?;
 /// assert!(json.contains("\"joint_names\":[\"joint_1\"]"));
 /// # Ok::<(), fieldtree_timing::TimingError>(())
@@ -130,9 +130,9 @@ pub fn to_json(
             .iter()
             .map(|(t, s)| JsonSample {
                 t: *t,
-                position: s.position.as_slice(),
-                velocity: s.velocity.as_slice(),
-                acceleration: s.acceleration.as_slice(),
+                position: s.position(),
+                velocity: s.velocity(),
+                acceleration: s.acceleration(),
             })
             .collect(),
     };

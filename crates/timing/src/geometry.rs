@@ -1,9 +1,8 @@
 //! The geometric path a trajectory follows: straight segments and circular blends in joint
 //! space, parameterised by arc length.
 
-use nalgebra::DVector;
-
 use crate::path::JointPath;
+use crate::slices::{add_scaled_into, direction_into, distance, dot};
 
 /// Segments shorter than this (in joint-space arc length, rad) are dropped: they carry no
 /// motion and a zero length would make the direction undefined.
@@ -39,28 +38,29 @@ pub(crate) fn sin_cos_small(delta: f64) -> (f64, f64) {
     (delta * (1.0 - d2 * sin), 1.0 - d2 * cos)
 }
 
-/// One smooth piece of a [`GeometricPath`].
-#[derive(Debug, Clone, PartialEq)]
-pub enum Segment {
+/// One smooth piece of a [`GeometricPath`], borrowed from it: the vectors are slices into
+/// the path's one flat buffer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Segment<'a> {
     /// Straight motion from `start` to `end`.
     Line {
         /// First configuration.
-        start: DVector<f64>,
+        start: &'a [f64],
         /// Last configuration.
-        end: DVector<f64>,
+        end: &'a [f64],
         /// Unit direction `(end - start) / length`.
-        direction: DVector<f64>,
+        direction: &'a [f64],
         /// Euclidean joint-space length, > 0.
         length: f64,
     },
     /// Circular arc `center + radius (cos θ · x_axis + sin θ · y_axis)`, θ ∈ [0, angle].
     Arc {
         /// Circle centre.
-        center: DVector<f64>,
+        center: &'a [f64],
         /// Unit vector from the centre to the arc's start.
-        x_axis: DVector<f64>,
+        x_axis: &'a [f64],
         /// Unit tangent at the arc's start, orthogonal to `x_axis`.
-        y_axis: DVector<f64>,
+        y_axis: &'a [f64],
         /// Radius, > 0.
         radius: f64,
         /// Swept angle, in (0, π).
@@ -68,7 +68,14 @@ pub enum Segment {
     },
 }
 
-impl Segment {
+/// What a segment is, without its vectors (those sit in [`GeometricPath::vectors`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Shape {
+    Line { length: f64 },
+    Arc { radius: f64, angle: f64 },
+}
+
+impl Segment<'_> {
     /// Arc length of the segment.
     pub fn length(&self) -> f64 {
         match self {
@@ -85,11 +92,19 @@ impl Segment {
         }
     }
 
+    /// Number of joints.
+    pub fn joint_count(&self) -> usize {
+        match self {
+            Segment::Line { start, .. } => start.len(),
+            Segment::Arc { center, .. } => center.len(),
+        }
+    }
+
     /// Writes position, first and second arc-length derivatives at local arc length `s`
     /// (clamped to `[0, length]`) into the three slices.
     #[inline]
     pub(crate) fn evaluate(&self, s: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
-        match self {
+        match *self {
             Segment::Line {
                 start,
                 end,
@@ -112,7 +127,7 @@ impl Segment {
                 radius,
                 angle,
             } => {
-                let theta = (s / radius).clamp(0.0, *angle);
+                let theta = (s / radius).clamp(0.0, angle);
                 let (sin, cos) = theta.sin_cos();
                 let inv_r = 1.0 / radius;
                 for j in 0..q.len() {
@@ -136,10 +151,10 @@ impl Segment {
         curvatures: &mut [Vec<f64>],
     ) {
         let count = tangents.len() - 1;
-        match self {
+        match *self {
             Segment::Line { direction, .. } => {
                 for (tangent, curvature) in tangents.iter_mut().zip(curvatures.iter_mut()) {
-                    tangent.copy_from_slice(direction.as_slice());
+                    tangent.copy_from_slice(direction);
                     curvature.fill(0.0);
                 }
             }
@@ -150,8 +165,8 @@ impl Segment {
                 angle,
                 ..
             } => {
-                let theta_start = (s_start / radius).clamp(0.0, *angle);
-                let theta_end = (s_end / radius).clamp(0.0, *angle);
+                let theta_start = (s_start / radius).clamp(0.0, angle);
+                let theta_end = (s_end / radius).clamp(0.0, angle);
                 let (sin_start, cos_start) = theta_start.sin_cos();
                 let inv_r = 1.0 / radius;
                 for k in 0..=count {
@@ -166,7 +181,7 @@ impl Segment {
                     let rows = tangents[k]
                         .iter_mut()
                         .zip(curvatures[k].iter_mut())
-                        .zip(x_axis.as_slice().iter().zip(y_axis.as_slice()));
+                        .zip(x_axis.iter().zip(y_axis));
                     for ((tangent, curvature), (x, y)) in rows {
                         *tangent = cos * y - sin * x;
                         *curvature = -inv_r * (cos * x + sin * y);
@@ -176,31 +191,39 @@ impl Segment {
         }
     }
 
-    /// Position at local arc length `s`.
-    pub fn position(&self, s: f64) -> DVector<f64> {
-        let n = self.joint_count();
-        let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        self.evaluate(s, &mut q, &mut dq, &mut ddq);
-        DVector::from_vec(q)
-    }
-
-    /// Number of joints.
-    pub fn joint_count(&self) -> usize {
-        match self {
-            Segment::Line { start, .. } => start.len(),
-            Segment::Arc { center, .. } => center.len(),
+    /// Writes the position at local arc length `s` (clamped to the segment) into `q`, which
+    /// must have [`Segment::joint_count`] entries.
+    pub fn position_into(&self, s: f64, q: &mut [f64]) {
+        match *self {
+            Segment::Line {
+                start, end, length, ..
+            } => {
+                let f = (s / length).clamp(0.0, 1.0);
+                for ((q, a), b) in q.iter_mut().zip(start).zip(end) {
+                    *q = (1.0 - f) * a + f * b;
+                }
+            }
+            Segment::Arc {
+                center,
+                x_axis,
+                y_axis,
+                radius,
+                angle,
+            } => {
+                let (sin, cos) = (s / radius).clamp(0.0, angle).sin_cos();
+                let rows = q.iter_mut().zip(center).zip(x_axis.iter().zip(y_axis));
+                for ((q, c), (x, y)) in rows {
+                    *q = c + radius * (cos * x + sin * y);
+                }
+            }
         }
     }
 
-    pub(crate) fn line(start: DVector<f64>, end: DVector<f64>) -> Option<Segment> {
-        let delta = &end - &start;
-        let length = delta.norm();
-        (length > MIN_SEGMENT_LENGTH).then(|| Segment::Line {
-            direction: delta / length,
-            start,
-            end,
-            length,
-        })
+    /// Position at local arc length `s`, in a new vector (see [`Segment::position_into`]).
+    pub fn position(&self, s: f64) -> Vec<f64> {
+        let mut q = vec![0.0; self.joint_count()];
+        self.position_into(s, &mut q);
+        q
     }
 }
 
@@ -214,7 +237,7 @@ impl Segment {
 ///
 /// ```
 /// use fieldtree_timing::{GeometricPath, JointPath};
-/// let path = JointPath::from_rows(&[vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 1.0]])?;
+/// let path = JointPath::from_states(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])?;
 /// let polyline = GeometricPath::polyline(&path);
 /// assert_eq!(polyline.segments().len(), 2);
 /// assert_eq!(polyline.stop_count(), 1);
@@ -222,41 +245,104 @@ impl Segment {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeometricPath {
-    pub(crate) start: DVector<f64>,
-    pub(crate) end: DVector<f64>,
-    pub(crate) segments: Vec<Segment>,
-    /// `stops[k]` is true when the robot must be at rest at the start of `segments[k]`.
+    pub(crate) start: Vec<f64>,
+    pub(crate) end: Vec<f64>,
+    pub(crate) shapes: Vec<Shape>,
+    /// Segment k's three vectors (line: start, end, direction; arc: centre, x axis, y axis),
+    /// 3 × joint count values from 3k × joint count: one buffer for the whole path, which is
+    /// also the layout sampling reads.
+    pub(crate) vectors: Vec<f64>,
+    /// `stops[k]` is true when the robot must be at rest at the start of segment k.
     pub(crate) stops: Vec<bool>,
 }
 
 impl GeometricPath {
+    /// An empty path at `start` … `end` (no segments yet).
+    pub(crate) fn empty(start: &[f64], end: &[f64], segment_capacity: usize) -> Self {
+        Self {
+            start: start.to_vec(),
+            end: end.to_vec(),
+            shapes: Vec::with_capacity(segment_capacity),
+            vectors: Vec::with_capacity(3 * start.len() * segment_capacity),
+            stops: Vec::with_capacity(segment_capacity),
+        }
+    }
+
     /// The polyline through the waypoints, stopping at every corner. Zero-length segments
     /// (repeated waypoints) are dropped. Collinear waypoints also stop here: remove them first
     /// with [`crate::remove_collinear`] to pass through them.
     pub fn polyline(path: &JointPath) -> Self {
-        let mut segments = Vec::new();
-        for w in path.waypoints().windows(2) {
-            if let Some(segment) = Segment::line(w[0].clone(), w[1].clone()) {
-                segments.push(segment);
+        let mut geometry = Self::empty(
+            path.start(),
+            path.end(),
+            path.waypoint_count().saturating_sub(1),
+        );
+        let mut waypoints = path.waypoints();
+        if let Some(mut previous) = waypoints.next() {
+            for q in waypoints {
+                geometry.push_line(previous, q, true);
+                previous = q;
             }
         }
-        let stops = vec![true; segments.len()];
-        Self {
-            start: path.start().clone(),
-            end: path.end().clone(),
-            segments,
-            stops,
+        geometry
+    }
+
+    /// Appends the line `start` → `end` unless it is shorter than [`MIN_SEGMENT_LENGTH`];
+    /// returns whether it did.
+    pub(crate) fn push_line(&mut self, start: &[f64], end: &[f64], stop: bool) -> bool {
+        let n = start.len();
+        let length = distance(start, end);
+        if length <= MIN_SEGMENT_LENGTH {
+            return false;
         }
+        let offset = self.vectors.len();
+        self.vectors.extend_from_slice(start);
+        self.vectors.extend_from_slice(end);
+        self.vectors.resize(offset + 3 * n, 0.0);
+        direction_into(&mut self.vectors[offset + 2 * n..], start, end);
+        self.shapes.push(Shape::Line { length });
+        self.stops.push(stop);
+        true
+    }
+
+    /// Appends an arc given by its three vectors, laid out as in [`GeometricPath::vectors`].
+    pub(crate) fn push_arc(&mut self, vectors: &[f64], radius: f64, angle: f64, stop: bool) {
+        self.vectors.extend_from_slice(vectors);
+        self.shapes.push(Shape::Arc { radius, angle });
+        self.stops.push(stop);
+    }
+
+    /// Segment `index`, which must exist.
+    #[inline]
+    pub(crate) fn view(&self, index: usize) -> Segment<'_> {
+        let n = self.start.len();
+        let vectors = &self.vectors[3 * n * index..3 * n * (index + 1)];
+        segment_view(self.shapes[index], vectors, n)
     }
 
     /// The segments, in order.
-    pub fn segments(&self) -> &[Segment] {
-        &self.segments
+    pub fn segments(&self) -> impl ExactSizeIterator<Item = Segment<'_>> + '_ {
+        let n = self.start.len();
+        self.shapes
+            .iter()
+            .zip(self.vectors.chunks_exact(3 * n))
+            .map(move |(shape, vectors)| segment_view(*shape, vectors, n))
     }
 
-    /// Whether the robot must be at rest at the start of segment `index`.
+    /// Segment `index`, or `None` past the end.
+    pub fn segment(&self, index: usize) -> Option<Segment<'_>> {
+        (index < self.shapes.len()).then(|| self.view(index))
+    }
+
+    /// Number of segments.
+    pub fn segment_count(&self) -> usize {
+        self.shapes.len()
+    }
+
+    /// Whether the robot must be at rest at the start of segment `index` (false past the
+    /// end).
     pub fn stops_before(&self, index: usize) -> bool {
-        self.stops[index]
+        self.stops.get(index).copied().unwrap_or(false)
     }
 
     /// Number of interior stops (sharp corners); the two path ends are not counted.
@@ -266,7 +352,7 @@ impl GeometricPath {
 
     /// Total arc length.
     pub fn length(&self) -> f64 {
-        self.segments.iter().map(Segment::length).sum()
+        self.segments().map(|s| s.length()).sum()
     }
 
     /// Number of joints.
@@ -275,35 +361,40 @@ impl GeometricPath {
     }
 
     /// First configuration.
-    pub fn start(&self) -> &DVector<f64> {
+    pub fn start(&self) -> &[f64] {
         &self.start
     }
 
     /// Last configuration.
-    pub fn end(&self) -> &DVector<f64> {
+    pub fn end(&self) -> &[f64] {
         &self.end
     }
 
-    /// Exact smallest Euclidean distance from `point` to the path.
+    /// Exact smallest Euclidean distance from `point` (one value per joint) to the path.
     ///
     /// ```
     /// use fieldtree_timing::{GeometricPath, JointPath};
-    /// use nalgebra::DVector;
-    /// let path = GeometricPath::polyline(&JointPath::from_rows(&[vec![0.0, 0.0], vec![2.0, 0.0]])?);
-    /// let d = path.distance_to(&DVector::from_vec(vec![1.0, 0.5]));
+    /// let path = GeometricPath::polyline(&JointPath::from_states(&[[0.0, 0.0], [2.0, 0.0]])?);
+    /// let d = path.distance_to(&[1.0, 0.5]);
     /// assert!((d - 0.5).abs() < 1e-12);
     /// # Ok::<(), fieldtree_timing::TimingError>(())
     /// ```
-    pub fn distance_to(&self, point: &DVector<f64>) -> f64 {
-        let mut best = (point - &self.start).norm().min((point - &self.end).norm());
-        for segment in &self.segments {
+    pub fn distance_to(&self, point: &[f64]) -> f64 {
+        let n = self.joint_count();
+        let mut best = distance(point, &self.start).min(distance(point, &self.end));
+        let mut relative = vec![0.0; n];
+        let mut nearest = vec![0.0; n];
+        for segment in self.segments() {
             let s = match segment {
                 Segment::Line {
                     start,
                     direction,
                     length,
                     ..
-                } => (point - start).dot(direction).clamp(0.0, *length),
+                } => {
+                    add_scaled_into(&mut relative, point, start, -1.0);
+                    dot(&relative, direction).clamp(0.0, length)
+                }
                 Segment::Arc {
                     center,
                     x_axis,
@@ -313,21 +404,44 @@ impl GeometricPath {
                 } => {
                     // The nearest circle point lies at the angle of the point's projection on
                     // the arc's plane; outside the swept range the nearer end is closest.
-                    let v = point - center;
-                    let theta = v.dot(y_axis).atan2(v.dot(x_axis));
-                    let theta = if (0.0..=*angle).contains(&theta) {
+                    add_scaled_into(&mut relative, point, center, -1.0);
+                    let theta = dot(&relative, y_axis).atan2(dot(&relative, x_axis));
+                    let theta = if (0.0..=angle).contains(&theta) {
                         theta
                     } else {
                         let to_start = angle_gap(theta, 0.0);
-                        let to_end = angle_gap(theta, *angle);
-                        if to_start <= to_end { 0.0 } else { *angle }
+                        let to_end = angle_gap(theta, angle);
+                        if to_start <= to_end { 0.0 } else { angle }
                     };
                     theta * radius
                 }
             };
-            best = best.min((point - segment.position(s)).norm());
+            segment.position_into(s, &mut nearest);
+            best = best.min(distance(point, &nearest));
         }
         best
+    }
+}
+
+/// The view of one segment's `3n` vectors.
+#[inline]
+fn segment_view(shape: Shape, vectors: &[f64], n: usize) -> Segment<'_> {
+    let (first, rest) = vectors.split_at(n);
+    let (second, third) = rest.split_at(n);
+    match shape {
+        Shape::Line { length } => Segment::Line {
+            start: first,
+            end: second,
+            direction: third,
+            length,
+        },
+        Shape::Arc { radius, angle } => Segment::Arc {
+            center: first,
+            x_axis: second,
+            y_axis: third,
+            radius,
+            angle,
+        },
     }
 }
 

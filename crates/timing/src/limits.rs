@@ -1,99 +1,90 @@
-//! Per-joint kinematic limits, validated once so the solvers never see a zero or NaN limit.
+//! Timing's requirements on [`fieldtree_core::JointLimits`], checked at every entry point
+//! so the solvers never see an infinite, zero or NaN rate limit.
 
-use nalgebra::DVector;
+use fieldtree_core::{JointLimit, JointLimits};
 
 use crate::error::{TimingError, fmt_value};
 
-/// Symmetric per-joint limits: |q̇ᵢ| ≤ `velocity[i]` (rad/s) and |q̈ᵢ| ≤ `acceleration[i]`
-/// (rad/s²). Every entry is finite and strictly positive.
+/// Checks that `limits` fit a path of `joint_count` joints and that every velocity and
+/// acceleration limit is finite and > 0: a time law cannot be built on "no limit". Jerk may
+/// be infinite (no jerk limit); [`fieldtree_core::JointLimits::new`] has already ruled out
+/// NaN and non-positive values.
+pub(crate) fn check_limits(limits: &JointLimits, joint_count: usize) -> Result<(), TimingError> {
+    if limits.len() != joint_count {
+        return Err(TimingError::LimitDimension {
+            field: "joint",
+            expected: joint_count,
+            found: limits.len(),
+        });
+    }
+    for (joint, limit) in limits.joints().iter().enumerate() {
+        for (field, value) in [
+            ("velocity", limit.velocity),
+            ("acceleration", limit.acceleration),
+        ] {
+            check_rate(field, joint, value)?;
+        }
+    }
+    Ok(())
+}
+
+fn check_rate(field: &'static str, joint: usize, value: f64) -> Result<(), TimingError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(TimingError::InvalidLimit {
+            field,
+            joint,
+            value: fmt_value(value),
+        })
+    }
+}
+
+/// Joint limits with the given velocity (rad/s) and acceleration (rad/s²) limits and no
+/// position or jerk limit: what timing needs, for callers that have no robot model.
 ///
 /// ```
-/// use fieldtree_timing::{JointLimits, TimingError};
-/// use nalgebra::DVector;
+/// use fieldtree_timing::{TimingError, rate_limits};
 ///
-/// let limits = JointLimits::new(DVector::from_vec(vec![1.0, 2.0]), DVector::from_vec(vec![4.0, 4.0]))?;
-/// assert_eq!(limits.joint_count(), 2);
+/// let limits = rate_limits(&[1.0, 2.0], &[4.0, 4.0])?;
+/// assert_eq!(limits.len(), 2);
+/// assert_eq!(limits.joints()[1].velocity, 2.0);
 ///
-/// let bad = JointLimits::new(DVector::from_vec(vec![1.0, 0.0]), DVector::from_vec(vec![4.0, 4.0]));
+/// let bad = rate_limits(&[1.0, 0.0], &[4.0, 4.0]);
 /// assert!(matches!(bad, Err(TimingError::InvalidLimit { field: "velocity", joint: 1, .. })));
 /// # Ok::<(), TimingError>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
-pub struct JointLimits {
-    velocity: DVector<f64>,
-    acceleration: DVector<f64>,
-}
-
-impl JointLimits {
-    /// Validates and wraps the limit vectors.
-    ///
-    /// # Errors
-    /// [`TimingError::ZeroJoints`] for empty vectors, [`TimingError::LimitDimension`] when the
-    /// two lengths differ, [`TimingError::InvalidLimit`] for a zero, negative or non-finite
-    /// entry.
-    pub fn new(velocity: DVector<f64>, acceleration: DVector<f64>) -> Result<Self, TimingError> {
-        if velocity.is_empty() {
-            return Err(TimingError::ZeroJoints {
-                field: "velocity limits",
-            });
-        }
-        if acceleration.len() != velocity.len() {
-            return Err(TimingError::LimitDimension {
-                field: "acceleration",
-                expected: velocity.len(),
-                found: acceleration.len(),
-            });
-        }
-        check_positive("velocity", &velocity)?;
-        check_positive("acceleration", &acceleration)?;
-        Ok(Self {
+///
+/// # Errors
+/// [`TimingError::ZeroJoints`] for empty slices, [`TimingError::LimitDimension`] when the two
+/// lengths differ, [`TimingError::InvalidLimit`] for a zero, negative or non-finite entry.
+pub fn rate_limits(velocity: &[f64], acceleration: &[f64]) -> Result<JointLimits, TimingError> {
+    if velocity.is_empty() {
+        return Err(TimingError::ZeroJoints {
+            field: "velocity limits",
+        });
+    }
+    if acceleration.len() != velocity.len() {
+        return Err(TimingError::LimitDimension {
+            field: "acceleration",
+            expected: velocity.len(),
+            found: acceleration.len(),
+        });
+    }
+    for (joint, &value) in velocity.iter().enumerate() {
+        check_rate("velocity", joint, value)?;
+    }
+    for (joint, &value) in acceleration.iter().enumerate() {
+        check_rate("acceleration", joint, value)?;
+    }
+    let joints = velocity
+        .iter()
+        .zip(acceleration)
+        .map(|(&velocity, &acceleration)| JointLimit {
             velocity,
             acceleration,
+            ..JointLimit::UNLIMITED
         })
-    }
-
-    /// Velocity limits, rad/s.
-    pub fn velocity(&self) -> &DVector<f64> {
-        &self.velocity
-    }
-
-    /// Acceleration limits, rad/s².
-    pub fn acceleration(&self) -> &DVector<f64> {
-        &self.acceleration
-    }
-
-    /// Number of joints.
-    pub fn joint_count(&self) -> usize {
-        self.velocity.len()
-    }
-
-    /// Checks that these limits fit a path with `joint_count` joints.
-    pub(crate) fn check_joint_count(&self, joint_count: usize) -> Result<(), TimingError> {
-        if self.velocity.len() != joint_count {
-            return Err(TimingError::LimitDimension {
-                field: "velocity",
-                expected: joint_count,
-                found: self.velocity.len(),
-            });
-        }
-        Ok(())
-    }
-}
-
-pub(crate) fn check_positive(
-    field: &'static str,
-    values: &DVector<f64>,
-) -> Result<(), TimingError> {
-    match values
-        .iter()
-        .enumerate()
-        .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-    {
-        Some((joint, value)) => Err(TimingError::InvalidLimit {
-            field,
-            joint,
-            value: fmt_value(*value),
-        }),
-        None => Ok(()),
-    }
+        .collect();
+    Ok(JointLimits::new(joints)?)
 }

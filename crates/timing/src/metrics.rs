@@ -1,8 +1,6 @@
 //! Trajectory metrics, including the two the paper reports for the C5 arm (section 4.3):
 //! abrupt joint transitions and peak joint acceleration.
 
-use nalgebra::DVector;
-
 use crate::error::{TimingError, fmt_value};
 use crate::trajectory::{JointState, Trajectory};
 
@@ -17,9 +15,9 @@ pub struct TrajectoryMetrics {
     /// Total duration, s.
     pub duration: f64,
     /// Per joint, the largest |q̇ᵢ| (rad/s).
-    pub peak_velocity: DVector<f64>,
+    pub peak_velocity: Vec<f64>,
     /// Per joint, the largest |q̈ᵢ| (rad/s²).
-    pub peak_acceleration: DVector<f64>,
+    pub peak_acceleration: Vec<f64>,
     /// Per joint, the number of 0.1 s windows in which the joint moved more than 5°.
     pub abrupt_transitions: Vec<usize>,
     /// Sum over joints of ∫ q⃛ᵢ² dt, from finite differences at `sample_period` (rad²/s⁵).
@@ -39,7 +37,7 @@ impl TrajectoryMetrics {
 
     /// Largest peak acceleration over all joints, rad/s².
     pub fn max_peak_acceleration(&self) -> f64 {
-        self.peak_acceleration.max()
+        self.peak_acceleration.iter().copied().fold(0.0, f64::max)
     }
 }
 
@@ -64,11 +62,10 @@ impl TrajectoryMetrics {
 ///   measurement of the robot's electrical energy.
 ///
 /// ```
-/// use fieldtree_timing::{JointLimits, JointPath, trajectory_metrics, trapezoidal};
-/// use nalgebra::DVector;
+/// use fieldtree_timing::{JointPath, rate_limits, trajectory_metrics, trapezoidal};
 ///
-/// let path = JointPath::from_rows(&[vec![0.0], vec![1.0]])?;
-/// let limits = JointLimits::new(DVector::from_element(1, 1.0), DVector::from_element(1, 1.0))?;
+/// let path = JointPath::from_states(&[[0.0], [1.0]])?;
+/// let limits = rate_limits(&[1.0], &[1.0])?;
 /// let metrics = trajectory_metrics(&trapezoidal(&path, &limits)?, 1e-3)?;
 /// assert!((metrics.peak_velocity[0] - 1.0).abs() < 1e-9);
 /// assert!((metrics.peak_acceleration[0] - 1.0).abs() < 1e-9);
@@ -83,12 +80,14 @@ pub fn trajectory_metrics(
 ) -> Result<TrajectoryMetrics, TimingError> {
     let times = trajectory.sample_times(sample_period)?;
     let n = trajectory.joint_count();
-    let mut peak_velocity = DVector::zeros(n);
-    let mut peak_acceleration = DVector::zeros(n);
-    let mut update_peaks = |state: &JointState| {
-        for j in 0..n {
-            peak_velocity[j] = f64::max(peak_velocity[j], state.velocity[j].abs());
-            peak_acceleration[j] = f64::max(peak_acceleration[j], state.acceleration[j].abs());
+    let mut peak_velocity = vec![0.0; n];
+    let mut peak_acceleration = vec![0.0; n];
+    let mut update_peaks = |velocity: &[f64], acceleration: &[f64]| {
+        for (peak, v) in peak_velocity.iter_mut().zip(velocity) {
+            *peak = f64::max(*peak, v.abs());
+        }
+        for (peak, a) in peak_acceleration.iter_mut().zip(acceleration) {
+            *peak = f64::max(*peak, a.abs());
         }
     };
     let mut state = JointState::zeros(n);
@@ -97,39 +96,45 @@ pub fn trajectory_metrics(
     let mut energy = 0.0;
     for (k, t) in times.iter().enumerate() {
         trajectory.sample_into(*t, &mut state)?;
-        update_peaks(&state);
+        update_peaks(state.velocity(), state.acceleration());
         if k > 0 {
             let h = t - times[k - 1];
             if h > 0.0 {
                 let effort = |s: &JointState| {
-                    s.velocity
+                    s.velocity()
                         .iter()
-                        .zip(s.acceleration.iter())
+                        .zip(s.acceleration())
                         .map(|(v, a)| (v * a).abs())
                         .sum::<f64>()
                 };
                 energy += 0.5 * h * (effort(&previous) + effort(&state));
-                jerk += (&state.acceleration - &previous.acceleration).norm_squared() / h;
+                let step: f64 = state
+                    .acceleration()
+                    .iter()
+                    .zip(previous.acceleration())
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum();
+                jerk += step / h;
             }
         }
         std::mem::swap(&mut state, &mut previous);
     }
-    for boundary in trajectory.piece_boundary_states() {
-        update_peaks(&boundary);
-    }
+    trajectory.for_each_piece_boundary(&mut update_peaks);
 
     let mut abrupt_transitions = vec![0; n];
     let windows = (trajectory.duration() / ABRUPT_WINDOW).ceil() as usize;
     let mut window_start = trajectory.sample(0.0)?;
+    let mut window_end = JointState::zeros(n);
     for w in 1..=windows {
         let t_end = (w as f64 * ABRUPT_WINDOW).min(trajectory.duration());
-        let window_end = trajectory.sample(t_end)?;
-        for (j, count) in abrupt_transitions.iter_mut().enumerate() {
-            if (window_end.position[j] - window_start.position[j]).abs() > ABRUPT_ANGLE {
+        trajectory.sample_into(t_end, &mut window_end)?;
+        let moves = window_end.position().iter().zip(window_start.position());
+        for (count, (end, start)) in abrupt_transitions.iter_mut().zip(moves) {
+            if (end - start).abs() > ABRUPT_ANGLE {
                 *count += 1;
             }
         }
-        window_start = window_end;
+        std::mem::swap(&mut window_start, &mut window_end);
     }
     if !(jerk.is_finite() && energy.is_finite()) {
         return Err(TimingError::InvalidParameter {

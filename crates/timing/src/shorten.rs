@@ -1,11 +1,11 @@
 //! Path shortening: collinear-waypoint removal and randomised shortcutting.
 
-use nalgebra::DVector;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{TimingError, fmt_value};
 use crate::path::JointPath;
+use crate::slices::{distance, lerp_into};
 
 /// Removes repeated and collinear waypoints.
 ///
@@ -19,10 +19,10 @@ use crate::path::JointPath;
 ///
 /// ```
 /// use fieldtree_timing::{JointPath, remove_collinear};
-/// let path = JointPath::from_rows(&[vec![0.0], vec![0.5], vec![0.5], vec![1.0], vec![0.2]])?;
+/// let path = JointPath::from_states(&[[0.0], [0.5], [0.5], [1.0], [0.2]])?;
 /// let simplified = remove_collinear(&path, 1e-9)?;
 /// // 0.5 (twice) is on the way from 0 to 1; 1.0 is a reversal and stays.
-/// assert_eq!(simplified.waypoints().len(), 3);
+/// assert_eq!(simplified.waypoint_count(), 3);
 /// # Ok::<(), fieldtree_timing::TimingError>(())
 /// ```
 ///
@@ -36,53 +36,72 @@ pub fn remove_collinear(path: &JointPath, tolerance: f64) -> Result<JointPath, T
             expected: "finite and >= 0",
         });
     }
-    let w = path.waypoints();
-    let mut kept: Vec<DVector<f64>> = vec![w[0].clone()];
+    let n = path.joint_count();
+    let flat = path.as_flat();
+    let count = path.waypoint_count();
+    let w = |i: usize| &flat[i * n..(i + 1) * n];
+    let mut kept: Vec<f64> = Vec::with_capacity(flat.len());
+    kept.extend_from_slice(w(0));
     let mut anchor = 0;
     let mut candidate = 1;
-    while candidate < w.len() {
-        if (&w[candidate] - &w[anchor]).norm() <= tolerance {
+    while candidate < count {
+        if distance(w(candidate), w(anchor)) <= tolerance {
             // A repeat of the anchor: it cannot be an end of a segment.
             candidate += 1;
             continue;
         }
         // Extend the straight run from `anchor` as far as every skipped waypoint allows.
         let mut reach = candidate;
-        while reach + 1 < w.len() && run_is_straight(&w[anchor..=reach + 1], tolerance) {
+        while reach + 1 < count && run_is_straight(flat, n, anchor, reach + 1, tolerance) {
             reach += 1;
         }
-        kept.push(w[reach].clone());
+        kept.extend_from_slice(w(reach));
         anchor = reach;
         candidate = reach + 1;
     }
-    if kept.len() > 1 && (kept[kept.len() - 1] != *path.end()) {
+    let kept_count = kept.len() / n;
+    if kept_count > 1 && kept[kept.len() - n..] != *path.end() {
         // The last point was dropped as a repeat of its anchor: end exactly at the path's end.
-        let last = kept.len() - 1;
-        kept[last] = path.end().clone();
-    } else if kept.len() == 1 && w.len() > 1 && (path.end() != path.start()) {
-        kept.push(path.end().clone());
+        let last = kept.len() - n;
+        kept[last..].copy_from_slice(path.end());
+    } else if kept_count == 1 && count > 1 && path.end() != path.start() {
+        kept.extend_from_slice(path.end());
     }
-    Ok(JointPath::from_valid(kept))
+    Ok(JointPath::from_valid_flat(n, kept))
 }
 
-/// True when every interior point of `run` lies within `tolerance` of the segment from its
-/// first to its last point, with strictly increasing progress along it.
-fn run_is_straight(run: &[DVector<f64>], tolerance: f64) -> bool {
-    let a = &run[0];
-    let b = &run[run.len() - 1];
-    let ab = b - a;
-    let length_sq = ab.norm_squared();
+/// True when every waypoint strictly between `first` and `last` (indices into the flat
+/// `values`, `n` per waypoint) lies within `tolerance` of the segment joining them, with
+/// strictly increasing progress along it.
+fn run_is_straight(values: &[f64], n: usize, first: usize, last: usize, tolerance: f64) -> bool {
+    let w = |i: usize| &values[i * n..(i + 1) * n];
+    let (a, b) = (w(first), w(last));
+    let length_sq: f64 = a.iter().zip(b).map(|(a, b)| (b - a) * (b - a)).sum();
     if length_sq <= tolerance * tolerance || length_sq == 0.0 {
         return false;
     }
     let mut previous_progress = 0.0;
-    for p in &run[1..run.len() - 1] {
-        let ap = p - a;
-        let progress = ap.dot(&ab) / length_sq;
+    for index in first + 1..last {
+        let p = w(index);
+        // (p − a)·(b − a) / |b − a|², without a vector for either difference.
+        let progress = p
+            .iter()
+            .zip(a.iter().zip(b))
+            .map(|(p, (a, b))| (p - a) * (b - a))
+            .sum::<f64>()
+            / length_sq;
         if !(0.0..=1.0).contains(&progress) || progress < previous_progress {
             return false;
         }
-        let off_line = (ap - &ab * progress).norm();
+        let off_line = p
+            .iter()
+            .zip(a.iter().zip(b))
+            .map(|(p, (a, b))| {
+                let d = p - a - (b - a) * progress;
+                d * d
+            })
+            .sum::<f64>()
+            .sqrt();
         if off_line > tolerance {
             return false;
         }
@@ -122,7 +141,7 @@ impl Default for ShortcutOptions {
 /// ```
 /// use fieldtree_timing::{JointPath, ShortcutOptions, shortcut};
 /// // A detour in free space: any straight motion is valid.
-/// let path = JointPath::from_rows(&[vec![0.0, 0.0], vec![1.0, 1.0], vec![2.0, 0.0]])?;
+/// let path = JointPath::from_states(&[[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]])?;
 /// let shorter = shortcut(&path, |_, _| true, ShortcutOptions::default())?;
 /// assert!(shorter.length() < path.length());
 /// # Ok::<(), fieldtree_timing::TimingError>(())
@@ -137,17 +156,21 @@ pub fn shortcut<F>(
     options: ShortcutOptions,
 ) -> Result<JointPath, TimingError>
 where
-    F: FnMut(&DVector<f64>, &DVector<f64>) -> bool,
+    F: FnMut(&[f64], &[f64]) -> bool,
 {
-    for (segment, w) in path.waypoints().windows(2).enumerate() {
-        if !motion_valid(&w[0], &w[1]) {
+    let n = path.joint_count();
+    for segment in 0..path.waypoint_count() - 1 {
+        let pair = &path.as_flat()[segment * n..(segment + 2) * n];
+        if !motion_valid(&pair[..n], &pair[n..]) {
             return Err(TimingError::InvalidInputSegment { segment });
         }
     }
-    let mut waypoints = path.waypoints().to_vec();
+    let mut waypoints = path.as_flat().to_vec();
+    // The two shortcut ends, reused by every attempt.
+    let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
     for _ in 0..options.iterations {
-        let segment_count = waypoints.len() - 1;
+        let segment_count = waypoints.len() / n - 1;
         if segment_count < 2 {
             break;
         }
@@ -159,29 +182,19 @@ where
         if i > j {
             std::mem::swap(&mut i, &mut j);
         }
-        let a = lerp(&waypoints[i], &waypoints[i + 1], rng.random_range(0.0..1.0));
-        let b = lerp(&waypoints[j], &waypoints[j + 1], rng.random_range(0.0..1.0));
-        let detour = (&waypoints[i + 1] - &a).norm()
-            + waypoints[i + 1..=j]
-                .windows(2)
-                .map(|w| (&w[1] - &w[0]).norm())
-                .sum::<f64>()
-            + (&b - &waypoints[j]).norm();
-        let direct = (&b - &a).norm();
+        let w = |k: usize| &waypoints[k * n..(k + 1) * n];
+        lerp_into(&mut a, w(i), w(i + 1), rng.random_range(0.0..1.0));
+        lerp_into(&mut b, w(j), w(j + 1), rng.random_range(0.0..1.0));
+        let detour = distance(w(i + 1), &a)
+            + (i + 1..j).map(|k| distance(w(k + 1), w(k))).sum::<f64>()
+            + distance(&b, w(j));
+        let direct = distance(&b, &a);
         // Below this gain the shortcut only adds waypoints on an already straight stretch.
         if direct >= detour - 1e-12 || !motion_valid(&a, &b) {
             continue;
         }
-        let mut next = Vec::with_capacity(waypoints.len() + 2);
-        next.extend_from_slice(&waypoints[..=i]);
-        next.push(a);
-        next.push(b);
-        next.extend_from_slice(&waypoints[j + 1..]);
-        waypoints = next;
+        // Waypoints i + 1 ..= j give way to a and b, in place.
+        waypoints.splice((i + 1) * n..(j + 1) * n, a.iter().chain(&b).copied());
     }
-    remove_collinear(&JointPath::from_valid(waypoints), 0.0)
-}
-
-fn lerp(a: &DVector<f64>, b: &DVector<f64>, f: f64) -> DVector<f64> {
-    a * (1.0 - f) + b * f
+    remove_collinear(&JointPath::from_valid_flat(n, waypoints), 0.0)
 }

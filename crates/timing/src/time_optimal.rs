@@ -13,10 +13,12 @@
 //! because standing still is always feasible). A forward pass then takes, at each interval,
 //! the largest acceleration that stays inside the next controllable set.
 
+use fieldtree_core::JointLimits;
+
 use crate::bounds::limit_ratios;
 use crate::error::{TimingError, fmt_value};
 use crate::geometry::{GeometricPath, Segment};
-use crate::limits::JointLimits;
+use crate::limits::check_limits;
 use crate::trajectory::{Piece, Trajectory};
 use crate::trapezoidal::line_limits;
 
@@ -84,12 +86,12 @@ struct Workspace {
 ///
 /// ```
 /// use fieldtree_timing::{
-///     BlendOptions, JointLimits, JointPath, TimeOptimalOptions, blend_corners, time_optimal, trapezoidal,
+///     BlendOptions, JointPath, TimeOptimalOptions, blend_corners, rate_limits, time_optimal,
+///     trapezoidal,
 /// };
-/// use nalgebra::DVector;
 ///
-/// let path = JointPath::from_rows(&[vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 1.0]])?;
-/// let limits = JointLimits::new(DVector::from_element(2, 1.0), DVector::from_element(2, 2.0))?;
+/// let path = JointPath::from_states(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])?;
+/// let limits = rate_limits(&[1.0; 2], &[2.0; 2])?;
 /// let blended = blend_corners(&path, BlendOptions::with_max_deviation(0.1), |_, _| true)?;
 /// let fast = time_optimal(&blended, &limits, TimeOptimalOptions::default())?;
 /// assert!(fast.duration() < trapezoidal(&path, &limits)?.duration());
@@ -98,6 +100,7 @@ struct Workspace {
 ///
 /// # Errors
 /// [`TimingError::LimitDimension`] when the limits do not fit the path,
+/// [`TimingError::InvalidLimit`] for an infinite velocity or acceleration limit,
 /// [`TimingError::InvalidParameter`] for an `arc_step_angle` outside (0, 1],
 /// [`TimingError::Numerical`] if the solver meets a state it cannot continue from (not
 /// expected for a path built by this crate).
@@ -107,12 +110,7 @@ pub fn time_optimal(
     options: TimeOptimalOptions,
 ) -> Result<Trajectory, TimingError> {
     let (pieces, _) = certified_pieces(path, limits, options)?;
-    Ok(Trajectory::from_pieces(
-        path.start.clone(),
-        path.end.clone(),
-        path.segments.clone(),
-        pieces,
-    ))
+    Ok(Trajectory::from_pieces(path.clone(), pieces))
 }
 
 /// The solver's pieces after certification, and the uniform slow-down factor (≥ 1) the
@@ -122,7 +120,7 @@ fn certified_pieces(
     limits: &JointLimits,
     options: TimeOptimalOptions,
 ) -> Result<(Vec<Piece>, f64), TimingError> {
-    limits.check_joint_count(path.joint_count())?;
+    check_limits(limits, path.joint_count())?;
     let step = options.arc_step_angle;
     if !(step.is_finite() && step > 0.0 && step <= 1.0) {
         return Err(TimingError::InvalidParameter {
@@ -146,17 +144,17 @@ fn certified_pieces(
     let mut max_speed_sq = Vec::new();
     let mut grid_offset = 0;
     let mut run_start = 0;
-    while run_start < path.segments.len() {
+    while run_start < path.segment_count() {
         let mut run_end = run_start + 1;
-        while run_end < path.segments.len() && !path.stops[run_end] {
+        while run_end < path.segment_count() && !path.stops[run_end] {
             run_end += 1;
         }
         stages.clear();
         for index in run_start..run_end {
-            push_stages(&mut stages, index, &path.segments[index], step);
+            push_stages(&mut stages, index, path.view(index), step);
         }
         solve_run(
-            &path.segments,
+            path,
             &stages,
             limits,
             &mut workspace,
@@ -167,7 +165,7 @@ fn certified_pieces(
         grid_offset += stages.len();
         run_start = run_end;
     }
-    let (velocity_ratio, acceleration_ratio) = limit_ratios(&path.segments, &pieces, limits);
+    let (velocity_ratio, acceleration_ratio) = limit_ratios(path, &pieces, limits);
     let slow_down = velocity_ratio.max(acceleration_ratio.sqrt()).max(1.0);
     if slow_down > 1.0 {
         slow_pieces_down(&mut pieces, slow_down);
@@ -187,12 +185,12 @@ fn slow_pieces_down(pieces: &mut [Piece], factor: f64) {
     }
 }
 
-fn push_stages(stages: &mut Vec<Stage>, segment: usize, geometry: &Segment, step: f64) {
+fn push_stages(stages: &mut Vec<Stage>, segment: usize, geometry: Segment<'_>, step: f64) {
     match geometry {
         Segment::Line { length, .. } => stages.push(Stage {
             segment,
             s_start: 0.0,
-            length: *length,
+            length,
         }),
         Segment::Arc { radius, angle, .. } => {
             let count = (angle / step).ceil().max(1.0) as usize;
@@ -210,7 +208,7 @@ fn push_stages(stages: &mut Vec<Stage>, segment: usize, geometry: &Segment, step
 
 /// Solves one rest-to-rest run of stages, appending its pieces.
 fn solve_run(
-    segments: &[Segment],
+    path: &GeometricPath,
     stages: &[Stage],
     limits: &JointLimits,
     workspace: &mut Workspace,
@@ -225,9 +223,9 @@ fn solve_run(
     workspace.stage_upper_range.resize(stages.len(), (0, 0));
     for (k, stage) in stages.iter().enumerate().rev() {
         let next = max_speed_sq[k + 1];
-        let here = match &segments[stage.segment] {
+        let here = match path.view(stage.segment) {
             Segment::Line { direction, .. } => {
-                let (speed, acceleration) = line_limits(direction.as_slice(), limits);
+                let (speed, acceleration) = line_limits(direction, limits);
                 (speed * speed).min(next + 2.0 * stage.length * acceleration)
             }
             arc @ Segment::Arc { .. } => {
@@ -250,9 +248,9 @@ fn solve_run(
     let mut x = 0.0;
     for (k, stage) in stages.iter().enumerate() {
         let next = max_speed_sq[k + 1];
-        match &segments[stage.segment] {
+        match path.view(stage.segment) {
             Segment::Line { direction, .. } => {
-                let (speed, acceleration) = line_limits(direction.as_slice(), limits);
+                let (speed, acceleration) = line_limits(direction, limits);
                 x = push_line_profile(
                     pieces,
                     stage,
@@ -291,7 +289,7 @@ fn solve_run(
 /// (through x + Δu and x + 2Δu), the velocity limit at the start and middle, and staying
 /// within [0, `next`] at the end.
 fn arc_bounds(
-    segment: &Segment,
+    segment: Segment<'_>,
     stage: &Stage,
     limits: &JointLimits,
     next: f64,
@@ -312,16 +310,15 @@ fn arc_bounds(
     // Start, middle and end of the interval: x there is x, x + Δu and x + 2Δu. The middle
     // row keeps the bulge between the ends (where q' and q'' rotate) small.
     segment.derivatives_along(stage.s_start, stage.s_start + delta, tangents, curvatures);
-    let acceleration = limits.acceleration().as_slice();
-    let velocity = limits.velocity().as_slice();
     // Divisions dominate this loop: one reciprocal per row, shared where possible.
     let inv_half_reach = 1.0 / delta;
     for (point, reach) in [0.0, delta, 2.0 * delta].into_iter().enumerate() {
         let rows = tangents[point]
             .iter()
             .zip(&curvatures[point])
-            .zip(acceleration.iter().zip(velocity));
-        for ((&tangent, &curvature), (&a, &v)) in rows {
+            .zip(limits.joints());
+        for ((&tangent, &curvature), limit) in rows {
+            let (a, v) = (limit.acceleration, limit.velocity);
             if point < 2 && tangent != 0.0 {
                 let v_over_tangent = v / tangent;
                 let speed_sq_cap = v_over_tangent * v_over_tangent;
@@ -527,8 +524,7 @@ fn checked_duration(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{BlendOptions, JointPath, blend_corners};
-    use nalgebra::DVector;
+    use crate::{BlendOptions, JointPath, blend_corners, rate_limits};
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -549,11 +545,10 @@ mod tests {
                 rows.push(q.clone());
             }
             let path = JointPath::from_rows(&rows).unwrap();
-            let limits = JointLimits::new(
-                DVector::from_fn(6, |_, _| rng.random_range(0.5..3.5)),
-                DVector::from_fn(6, |_, _| rng.random_range(2.0..15.0)),
-            )
-            .unwrap();
+            // Velocities drawn first, then accelerations: the draw order of the seed.
+            let velocity: Vec<f64> = (0..6).map(|_| rng.random_range(0.5..3.5)).collect();
+            let acceleration: Vec<f64> = (0..6).map(|_| rng.random_range(2.0..15.0)).collect();
+            let limits = rate_limits(&velocity, &acceleration).unwrap();
             let deviation = rng.random_range(0.0..0.3);
             let blended = blend_corners(
                 &path,

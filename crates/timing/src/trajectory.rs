@@ -1,23 +1,19 @@
 //! A time-parameterised joint trajectory: a geometric path plus a piecewise-constant path
 //! acceleration s̈(t), sampled analytically at any time.
 
-use nalgebra::DVector;
-
 use crate::error::{TimingError, fmt_value};
-use crate::geometry::{Segment, sin_cos_small};
+use crate::geometry::{GeometricPath, Segment, sin_cos_small};
 
 /// The JAKA C5's servo period (8 ms), the default control period for fixed-rate sampling.
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.008;
 
-/// Position (rad), velocity (rad/s) and acceleration (rad/s²) of every joint at one time.
+/// Position (rad), velocity (rad/s) and acceleration (rad/s²) of every joint at one time: a
+/// caller-owned buffer that [`Trajectory::sample_into`] refills without allocating.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointState {
-    /// Joint positions.
-    pub position: DVector<f64>,
-    /// Joint velocities.
-    pub velocity: DVector<f64>,
-    /// Joint accelerations.
-    pub acceleration: DVector<f64>,
+    joint_count: usize,
+    /// Positions, then velocities, then accelerations.
+    values: Vec<f64>,
 }
 
 impl JointState {
@@ -25,14 +21,40 @@ impl JointState {
     ///
     /// ```
     /// let state = fieldtree_timing::JointState::zeros(6);
-    /// assert_eq!(state.position.len(), 6);
+    /// assert_eq!(state.position(), [0.0; 6]);
     /// ```
     pub fn zeros(joint_count: usize) -> Self {
         Self {
-            position: DVector::zeros(joint_count),
-            velocity: DVector::zeros(joint_count),
-            acceleration: DVector::zeros(joint_count),
+            joint_count,
+            values: vec![0.0; 3 * joint_count],
         }
+    }
+
+    /// Number of joints.
+    pub fn joint_count(&self) -> usize {
+        self.joint_count
+    }
+
+    /// Joint positions.
+    pub fn position(&self) -> &[f64] {
+        &self.values[..self.joint_count]
+    }
+
+    /// Joint velocities.
+    pub fn velocity(&self) -> &[f64] {
+        &self.values[self.joint_count..2 * self.joint_count]
+    }
+
+    /// Joint accelerations.
+    pub fn acceleration(&self) -> &[f64] {
+        &self.values[2 * self.joint_count..]
+    }
+
+    /// Positions, velocities and accelerations, writable.
+    fn split_mut(&mut self) -> (&mut [f64], &mut [f64], &mut [f64]) {
+        let (q, rest) = self.values.split_at_mut(self.joint_count);
+        let (dq, ddq) = rest.split_at_mut(self.joint_count);
+        (q, dq, ddq)
     }
 }
 
@@ -68,28 +90,25 @@ pub(crate) struct Piece {
 /// end (velocity and acceleration zero).
 ///
 /// ```
-/// use fieldtree_timing::{JointLimits, JointPath, trapezoidal};
-/// use nalgebra::DVector;
+/// use fieldtree_timing::{JointPath, rate_limits, trapezoidal};
 ///
-/// let path = JointPath::from_rows(&[vec![0.0, 0.0], vec![1.0, 0.5]])?;
-/// let limits = JointLimits::new(DVector::from_element(2, 1.0), DVector::from_element(2, 2.0))?;
+/// let path = JointPath::from_states(&[[0.0, 0.0], [1.0, 0.5]])?;
+/// let limits = rate_limits(&[1.0; 2], &[2.0; 2])?;
 /// let trajectory = trapezoidal(&path, &limits)?;
 /// let end = trajectory.sample(trajectory.duration())?;
-/// assert_eq!(end.position, *path.end());
-/// assert_eq!(end.velocity, DVector::zeros(2));
+/// assert_eq!(end.position(), path.end());
+/// assert_eq!(end.velocity(), [0.0; 2]);
 /// # Ok::<(), fieldtree_timing::TimingError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
-    start: DVector<f64>,
-    end: DVector<f64>,
-    segments: Vec<Segment>,
+    /// The geometry; its flat `vectors` (3 × joint count per segment) are what sampling
+    /// reads.
+    path: GeometricPath,
     pieces: Vec<Piece>,
     /// Start time of each piece.
     piece_times: Vec<f64>,
     duration: f64,
-    /// The segments' vectors, 3 × joint count each, contiguous: what sampling reads.
-    flat: Vec<f64>,
     /// Per piece, what sampling needs besides the piece itself.
     kernels: Vec<PieceKernel>,
     /// `bucket_first_piece[b]` is the piece active at the start of time bucket b; buckets
@@ -183,48 +202,23 @@ impl Weights {
 }
 
 impl Trajectory {
-    pub(crate) fn from_pieces(
-        start: DVector<f64>,
-        end: DVector<f64>,
-        segments: Vec<Segment>,
-        pieces: Vec<Piece>,
-    ) -> Self {
+    pub(crate) fn from_pieces(path: GeometricPath, pieces: Vec<Piece>) -> Self {
         let mut piece_times = Vec::with_capacity(pieces.len());
         let mut t = 0.0;
         for piece in &pieces {
             piece_times.push(t);
             t += piece.duration;
         }
-        let n = start.len();
-        let mut flat = Vec::with_capacity(3 * n * segments.len());
-        for segment in &segments {
-            let vectors = match segment {
-                Segment::Line {
-                    start,
-                    end,
-                    direction,
-                    ..
-                } => [start, end, direction],
-                Segment::Arc {
-                    center,
-                    x_axis,
-                    y_axis,
-                    ..
-                } => [center, x_axis, y_axis],
-            };
-            for v in vectors {
-                flat.extend_from_slice(v.as_slice());
-            }
-        }
+        let n = path.joint_count();
         let kernels = pieces
             .iter()
             .map(|piece| {
                 let offset = 3 * n * piece.segment;
-                match &segments[piece.segment] {
+                match path.view(piece.segment) {
                     Segment::Line { length, .. } => PieceKernel {
                         piece: *piece,
                         offset,
-                        scale: *length,
+                        scale: length,
                         inv_scale: 1.0 / length,
                         angle: f64::NAN,
                         theta_start: 0.0,
@@ -237,9 +231,9 @@ impl Trajectory {
                         PieceKernel {
                             piece: *piece,
                             offset,
-                            scale: *radius,
+                            scale: radius,
                             inv_scale: 1.0 / radius,
-                            angle: *angle,
+                            angle,
                             theta_start,
                             cos_start,
                             sin_start,
@@ -264,43 +258,35 @@ impl Trajectory {
             bucket_first_piece.push(index as u32);
         }
         Self {
-            start,
-            end,
-            segments,
+            path,
             pieces,
             piece_times,
             duration: t,
-            flat,
             kernels,
             bucket_first_piece,
             bucket_rate,
         }
     }
 
-    /// States at both ends of every piece, each evaluated with that piece's own path
-    /// acceleration: the one-sided limits where the acceleration steps.
-    pub(crate) fn piece_boundary_states(&self) -> Vec<JointState> {
-        let n = self.joint_count();
-        let mut states = Vec::with_capacity(2 * self.pieces.len());
+    /// Calls `f(velocity, acceleration)` at both ends of every piece, each evaluated with
+    /// that piece's own path acceleration: the one-sided limits where the acceleration steps.
+    pub(crate) fn for_each_piece_boundary(&self, mut f: impl FnMut(&[f64], &[f64])) {
+        let mut state = JointState::zeros(self.joint_count());
         for piece in &self.pieces {
             let acceleration_end = piece.path_acceleration + piece.path_jerk * piece.duration;
             for (s, speed, path_acceleration) in [
                 (piece.s_start, piece.speed_start, piece.path_acceleration),
                 (piece.s_end, piece.speed_end, acceleration_end),
             ] {
-                let mut state = JointState::zeros(n);
-                let q = state.position.as_mut_slice();
-                let dq = state.velocity.as_mut_slice();
-                let ddq = state.acceleration.as_mut_slice();
-                self.segments[piece.segment].evaluate(s, q, dq, ddq);
-                for j in 0..n {
-                    ddq[j] = dq[j] * path_acceleration + ddq[j] * speed * speed;
-                    dq[j] *= speed;
+                let (q, dq, ddq) = state.split_mut();
+                self.path.view(piece.segment).evaluate(s, q, dq, ddq);
+                for (dq, ddq) in dq.iter_mut().zip(ddq.iter_mut()) {
+                    *ddq = *dq * path_acceleration + *ddq * speed * speed;
+                    *dq *= speed;
                 }
-                states.push(state);
+                f(state.velocity(), state.acceleration());
             }
         }
-        states
     }
 
     /// Total time from the start at rest to the end at rest, seconds.
@@ -310,20 +296,54 @@ impl Trajectory {
 
     /// Number of joints.
     pub fn joint_count(&self) -> usize {
-        self.start.len()
+        self.path.joint_count()
     }
 
     /// Configuration at time 0.
-    pub fn start(&self) -> &DVector<f64> {
-        &self.start
+    pub fn start(&self) -> &[f64] {
+        self.path.start()
     }
 
     /// Configuration from [`Trajectory::duration`] on.
-    pub fn end(&self) -> &DVector<f64> {
-        &self.end
+    pub fn end(&self) -> &[f64] {
+        self.path.end()
+    }
+
+    /// The geometric path the trajectory follows.
+    pub fn path(&self) -> &GeometricPath {
+        &self.path
     }
 
     /// Writes the state at time `t` (seconds) into `state`, without allocating.
+    ///
+    /// # Errors
+    /// [`TimingError::InvalidParameter`] for a non-finite `t`, or a `state` that does not
+    /// have [`Trajectory::joint_count`] joints.
+    ///
+    /// ```
+    /// # use fieldtree_timing::{JointPath, JointState, rate_limits, trapezoidal};
+    /// # let path = JointPath::from_states(&[[0.0], [1.0]])?;
+    /// # let limits = rate_limits(&[1.0], &[1.0])?;
+    /// let trajectory = trapezoidal(&path, &limits)?;
+    /// let mut state = JointState::zeros(1);
+    /// trajectory.sample_into(trajectory.duration() / 2.0, &mut state)?;
+    /// assert!((state.position()[0] - 0.5).abs() < 1e-12);
+    /// # Ok::<(), fieldtree_timing::TimingError>(())
+    /// ```
+    pub fn sample_into(&self, t: f64, state: &mut JointState) -> Result<(), TimingError> {
+        if state.joint_count != self.joint_count() {
+            return Err(TimingError::InvalidParameter {
+                field: "state",
+                value: state.joint_count.to_string(),
+                expected: "one entry per joint",
+            });
+        }
+        let (q, dq, ddq) = state.split_mut();
+        self.sample_into_slices(t, q, dq, ddq)
+    }
+
+    /// Writes position, velocity and acceleration at time `t` (seconds) into buffers the
+    /// caller owns, such as a controller's `[f64; 6]`, without allocating.
     ///
     /// # Performance
     /// A time-bucket lookup (one load and a short forward scan) and one evaluation of the
@@ -331,21 +351,26 @@ impl Trajectory {
     /// angle replaces `sin_cos`. No allocation.
     ///
     /// # Errors
-    /// [`TimingError::InvalidParameter`] for a non-finite `t`, or a `state` whose vectors
-    /// do not have [`Trajectory::joint_count`] entries.
+    /// [`TimingError::InvalidParameter`] for a non-finite `t`, or a buffer whose length is
+    /// not [`Trajectory::joint_count`] (naming the buffer and its length).
     ///
     /// ```
-    /// # use fieldtree_timing::{JointLimits, JointPath, JointState, trapezoidal};
-    /// # use nalgebra::DVector;
-    /// # let path = JointPath::from_rows(&[vec![0.0], vec![1.0]])?;
-    /// # let limits = JointLimits::new(DVector::from_element(1, 1.0), DVector::from_element(1, 1.0))?;
+    /// # use fieldtree_timing::{JointPath, rate_limits, trapezoidal};
+    /// # let path = JointPath::from_states(&[[0.0, 0.0], [1.0, 2.0]])?;
+    /// # let limits = rate_limits(&[1.0; 2], &[1.0; 2])?;
     /// let trajectory = trapezoidal(&path, &limits)?;
-    /// let mut state = JointState::zeros(1);
-    /// trajectory.sample_into(trajectory.duration() / 2.0, &mut state)?;
-    /// assert!((state.position[0] - 0.5).abs() < 1e-12);
+    /// let (mut q, mut dq, mut ddq) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    /// trajectory.sample_into_slices(trajectory.duration(), &mut q, &mut dq, &mut ddq)?;
+    /// assert_eq!(q, [1.0, 2.0]);
     /// # Ok::<(), fieldtree_timing::TimingError>(())
     /// ```
-    pub fn sample_into(&self, t: f64, state: &mut JointState) -> Result<(), TimingError> {
+    pub fn sample_into_slices(
+        &self,
+        t: f64,
+        q: &mut [f64],
+        dq: &mut [f64],
+        ddq: &mut [f64],
+    ) -> Result<(), TimingError> {
         if !t.is_finite() {
             return Err(TimingError::InvalidParameter {
                 field: "t",
@@ -354,19 +379,25 @@ impl Trajectory {
             });
         }
         let n = self.joint_count();
-        if state.position.len() != n || state.velocity.len() != n || state.acceleration.len() != n {
-            return Err(TimingError::InvalidParameter {
-                field: "state",
-                value: state.position.len().to_string(),
-                expected: "vectors with one entry per joint",
-            });
+        for (field, length) in [
+            ("position", q.len()),
+            ("velocity", dq.len()),
+            ("acceleration", ddq.len()),
+        ] {
+            if length != n {
+                return Err(TimingError::InvalidParameter {
+                    field,
+                    value: length.to_string(),
+                    expected: "one entry per joint",
+                });
+            }
         }
         if t < 0.0 || self.pieces.is_empty() {
-            hold(state, &self.start);
+            hold(q, dq, ddq, self.path.start());
             return Ok(());
         }
         if t >= self.duration {
-            hold(state, &self.end);
+            hold(q, dq, ddq, self.path.end());
             return Ok(());
         }
         let bucket = ((t * self.bucket_rate) as usize).min(self.bucket_first_piece.len() - 1);
@@ -390,7 +421,7 @@ impl Trajectory {
             );
         let speed =
             (piece.speed_start + tau * (piece.path_acceleration + 0.5 * jerk * tau)).max(0.0);
-        let vectors = &self.flat[kernel.offset..kernel.offset + 3 * n];
+        let vectors = &self.path.vectors[kernel.offset..kernel.offset + 3 * n];
         let (first, rest) = vectors.split_at(n);
         let (second, third) = rest.split_at(n);
         let u = piece.path_acceleration + jerk * tau;
@@ -421,9 +452,6 @@ impl Trajectory {
                 acceleration: [-u * sin - centripetal * cos, u * cos - centripetal * sin],
             }
         };
-        let q = state.position.as_mut_slice();
-        let dq = state.velocity.as_mut_slice();
-        let ddq = state.acceleration.as_mut_slice();
         // Fixed sizes let the compiler unroll the common arms; other joint counts take the
         // general loop.
         match n {
@@ -440,12 +468,11 @@ impl Trajectory {
     /// [`TimingError::InvalidParameter`] for a non-finite `t`.
     ///
     /// ```
-    /// # use fieldtree_timing::{JointLimits, JointPath, trapezoidal};
-    /// # use nalgebra::DVector;
-    /// # let path = JointPath::from_rows(&[vec![0.0], vec![1.0]])?;
-    /// # let limits = JointLimits::new(DVector::from_element(1, 1.0), DVector::from_element(1, 1.0))?;
+    /// # use fieldtree_timing::{JointPath, rate_limits, trapezoidal};
+    /// # let path = JointPath::from_states(&[[0.0], [1.0]])?;
+    /// # let limits = rate_limits(&[1.0], &[1.0])?;
     /// let trajectory = trapezoidal(&path, &limits)?;
-    /// assert_eq!(trajectory.sample(0.0)?.position, *path.start());
+    /// assert_eq!(trajectory.sample(0.0)?.position(), path.start());
     /// # Ok::<(), fieldtree_timing::TimingError>(())
     /// ```
     pub fn sample(&self, t: f64) -> Result<JointState, TimingError> {
@@ -461,10 +488,9 @@ impl Trajectory {
     /// [`TimingError::InvalidParameter`] unless `period` is finite and > 0.
     ///
     /// ```
-    /// # use fieldtree_timing::{JointLimits, JointPath, trapezoidal, DEFAULT_CONTROL_PERIOD};
-    /// # use nalgebra::DVector;
-    /// # let path = JointPath::from_rows(&[vec![0.0], vec![1.0]])?;
-    /// # let limits = JointLimits::new(DVector::from_element(1, 1.0), DVector::from_element(1, 1.0))?;
+    /// # use fieldtree_timing::{JointPath, rate_limits, trapezoidal, DEFAULT_CONTROL_PERIOD};
+    /// # let path = JointPath::from_states(&[[0.0], [1.0]])?;
+    /// # let limits = rate_limits(&[1.0], &[1.0])?;
     /// let trajectory = trapezoidal(&path, &limits)?;
     /// let times = trajectory.sample_times(DEFAULT_CONTROL_PERIOD)?;
     /// assert_eq!(times[0], 0.0);
@@ -506,12 +532,11 @@ impl Trajectory {
     /// As [`Trajectory::sample_times`].
     ///
     /// ```
-    /// # use fieldtree_timing::{JointLimits, JointPath, trapezoidal, DEFAULT_CONTROL_PERIOD};
-    /// # use nalgebra::DVector;
-    /// # let path = JointPath::from_rows(&[vec![0.0], vec![1.0]])?;
-    /// # let limits = JointLimits::new(DVector::from_element(1, 1.0), DVector::from_element(1, 1.0))?;
+    /// # use fieldtree_timing::{JointPath, rate_limits, trapezoidal, DEFAULT_CONTROL_PERIOD};
+    /// # let path = JointPath::from_states(&[[0.0], [1.0]])?;
+    /// # let limits = rate_limits(&[1.0], &[1.0])?;
     /// let ticks = trapezoidal(&path, &limits)?.sample_at_period(DEFAULT_CONTROL_PERIOD)?;
-    /// assert_eq!(ticks.last().unwrap().1.position, *path.end());
+    /// assert_eq!(ticks.last().unwrap().1.position(), path.end());
     /// # Ok::<(), fieldtree_timing::TimingError>(())
     /// ```
     pub fn sample_at_period(&self, period: f64) -> Result<Vec<(f64, JointState)>, TimingError> {
@@ -522,16 +547,16 @@ impl Trajectory {
     }
 }
 
-fn hold(state: &mut JointState, at: &DVector<f64>) {
-    state.position.copy_from(at);
-    state.velocity.fill(0.0);
-    state.acceleration.fill(0.0);
+fn hold(q: &mut [f64], dq: &mut [f64], ddq: &mut [f64], at: &[f64]) {
+    q.copy_from_slice(at);
+    dq.fill(0.0);
+    ddq.fill(0.0);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{BlendOptions, JointLimits, JointPath, TimeOptimalOptions, blend_corners};
+    use crate::{BlendOptions, JointPath, TimeOptimalOptions, blend_corners, rate_limits};
 
     #[test]
     fn small_angle_sin_cos_matches_std() {
@@ -570,8 +595,7 @@ mod tests {
             })
             .collect();
         let path = JointPath::from_rows(&rows).unwrap();
-        let limits =
-            JointLimits::new(DVector::from_element(n, 1.0), DVector::from_element(n, 3.0)).unwrap();
+        let limits = rate_limits(&vec![1.0; n], &vec![3.0; n]).unwrap();
         let blended =
             blend_corners(&path, BlendOptions::with_max_deviation(0.2), |_, _| true).unwrap();
         let trajectory =
@@ -592,12 +616,15 @@ mod tests {
                 + 0.5 * piece.path_acceleration * tau * tau)
                 .clamp(piece.s_start, piece.s_end);
             let speed = (piece.speed_start + piece.path_acceleration * tau).max(0.0);
-            trajectory.segments[piece.segment].evaluate(s, &mut q, &mut dq, &mut ddq);
+            trajectory
+                .path
+                .view(piece.segment)
+                .evaluate(s, &mut q, &mut dq, &mut ddq);
             for j in 0..n {
-                assert!((state.position[j] - q[j]).abs() < 1e-12);
-                assert!((state.velocity[j] - dq[j] * speed).abs() < 1e-12);
+                assert!((state.position()[j] - q[j]).abs() < 1e-12);
+                assert!((state.velocity()[j] - dq[j] * speed).abs() < 1e-12);
                 let a = dq[j] * piece.path_acceleration + ddq[j] * speed * speed;
-                assert!((state.acceleration[j] - a).abs() < 1e-10);
+                assert!((state.acceleration()[j] - a).abs() < 1e-10);
             }
         }
     }

@@ -1,8 +1,10 @@
 //! The baseline profile: stop at every waypoint, trapezoidal speed on each straight segment.
 
+use fieldtree_core::JointLimits;
+
 use crate::error::TimingError;
 use crate::geometry::{GeometricPath, Segment};
-use crate::limits::JointLimits;
+use crate::limits::check_limits;
 use crate::path::JointPath;
 use crate::trajectory::{Piece, Trajectory};
 
@@ -18,49 +20,44 @@ use crate::trajectory::{Piece, Trajectory};
 /// floating-point rounding), exact rest at every waypoint, exact positions at the ends.
 ///
 /// ```
-/// use fieldtree_timing::{JointLimits, JointPath, trapezoidal};
-/// use nalgebra::DVector;
+/// use fieldtree_timing::{JointPath, rate_limits, trapezoidal};
 ///
 /// // 1 rad at 1 rad/s and 1 rad/s²: a triangle, 1 s up and 1 s down.
-/// let path = JointPath::from_rows(&[vec![0.0], vec![1.0]])?;
-/// let limits = JointLimits::new(DVector::from_element(1, 1.0), DVector::from_element(1, 1.0))?;
+/// let path = JointPath::from_states(&[[0.0], [1.0]])?;
+/// let limits = rate_limits(&[1.0], &[1.0])?;
 /// assert!((trapezoidal(&path, &limits)?.duration() - 2.0).abs() < 1e-12);
 /// # Ok::<(), fieldtree_timing::TimingError>(())
 /// ```
 ///
 /// # Errors
-/// [`TimingError::LimitDimension`] when the limits do not match the path's joint count.
+/// [`TimingError::LimitDimension`] when the limits do not match the path's joint count,
+/// [`TimingError::InvalidLimit`] for an infinite velocity or acceleration limit.
 pub fn trapezoidal(path: &JointPath, limits: &JointLimits) -> Result<Trajectory, TimingError> {
-    limits.check_joint_count(path.joint_count())?;
+    check_limits(limits, path.joint_count())?;
     let geometry = GeometricPath::polyline(path);
-    let mut pieces = Vec::new();
-    for (index, segment) in geometry.segments.iter().enumerate() {
-        let Segment::Line {
+    let mut pieces = Vec::with_capacity(3 * geometry.segment_count());
+    for (index, segment) in geometry.segments().enumerate() {
+        // A polyline has only lines.
+        if let Segment::Line {
             direction, length, ..
         } = segment
-        else {
-            unreachable!("a polyline has only lines");
-        };
-        let (speed_limit, acceleration_limit) = line_limits(direction.as_slice(), limits);
-        push_trapezoid(&mut pieces, index, *length, speed_limit, acceleration_limit);
+        {
+            let (speed_limit, acceleration_limit) = line_limits(direction, limits);
+            push_trapezoid(&mut pieces, index, length, speed_limit, acceleration_limit);
+        }
     }
-    Ok(Trajectory::from_pieces(
-        geometry.start,
-        geometry.end,
-        geometry.segments,
-        pieces,
-    ))
+    Ok(Trajectory::from_pieces(geometry, pieces))
 }
 
 /// Path speed and path acceleration limits on a straight line with unit `direction`.
 pub(crate) fn line_limits(direction: &[f64], limits: &JointLimits) -> (f64, f64) {
     let mut speed = f64::INFINITY;
     let mut acceleration = f64::INFINITY;
-    for (j, d) in direction.iter().enumerate() {
+    for (d, limit) in direction.iter().zip(limits.joints()) {
         let d = d.abs();
         if d > 0.0 {
-            speed = speed.min(limits.velocity()[j] / d);
-            acceleration = acceleration.min(limits.acceleration()[j] / d);
+            speed = speed.min(limit.velocity / d);
+            acceleration = acceleration.min(limit.acceleration / d);
         }
     }
     (speed, acceleration)

@@ -5,19 +5,18 @@ mod common;
 
 use common::check_limits_and_ends;
 use fieldtree_timing::{
-    BlendOptions, GeometricPath, JointLimits, JointPath, ShortcutOptions, TimeOptimalOptions,
-    TimingError, blend_corners, remove_collinear, shortcut, time_optimal, to_csv,
-    trajectory_metrics, trapezoidal,
+    BlendOptions, GeometricPath, JointLimit, JointLimits, JointPath, JointState, ShortcutOptions,
+    TimeOptimalOptions, TimingError, blend_corners, rate_limits, remove_collinear, s_curve,
+    shortcut, time_optimal, to_csv, trajectory_metrics, trapezoidal,
 };
-use nalgebra::DVector;
 use std::f64::consts::PI;
 
-fn free(_: &DVector<f64>, _: &DVector<f64>) -> bool {
+fn free(_: &[f64], _: &[f64]) -> bool {
     true
 }
 
 fn unit_limits(n: usize) -> JointLimits {
-    JointLimits::new(DVector::from_element(n, 1.0), DVector::from_element(n, 2.0)).unwrap()
+    rate_limits(&vec![1.0; n], &vec![2.0; n]).unwrap()
 }
 
 /// Every profile of `path`, blended at 0.1 rad and not.
@@ -37,14 +36,37 @@ fn all_profiles(path: &JointPath, limits: &JointLimits) -> Vec<fieldtree_timing:
 
 #[test]
 fn empty_path_is_rejected() {
-    assert_eq!(JointPath::new(vec![]), Err(TimingError::EmptyPath));
+    let no_rows: [[f64; 2]; 0] = [];
+    assert_eq!(
+        JointPath::from_states(&no_rows),
+        Err(TimingError::EmptyPath)
+    );
+    assert_eq!(JointPath::from_flat(2, vec![]), Err(TimingError::EmptyPath));
 }
 
 #[test]
 fn zero_joint_waypoint_is_rejected() {
     assert_eq!(
-        JointPath::new(vec![DVector::zeros(0)]),
+        JointPath::from_states(&[[0.0; 0]]),
         Err(TimingError::ZeroJoints { field: "waypoint" })
+    );
+    assert_eq!(
+        JointPath::from_flat(0, vec![1.0]),
+        Err(TimingError::ZeroJoints {
+            field: "joint_count"
+        })
+    );
+}
+
+#[test]
+fn incomplete_flat_waypoint_is_rejected() {
+    assert_eq!(
+        JointPath::from_flat(2, vec![0.0, 1.0, 2.0]),
+        Err(TimingError::WaypointDimension {
+            waypoint: 1,
+            expected: 2,
+            found: 1
+        })
     );
 }
 
@@ -64,7 +86,7 @@ fn mismatched_waypoint_lengths_name_the_waypoint() {
 #[test]
 fn non_finite_waypoints_name_waypoint_joint_and_value() {
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-        let err = JointPath::from_rows(&[vec![0.0, 0.0], vec![1.0, bad]]).unwrap_err();
+        let err = JointPath::from_states(&[[0.0, 0.0], [1.0, bad]]).unwrap_err();
         assert_eq!(
             err,
             TimingError::NonFiniteWaypoint {
@@ -74,17 +96,17 @@ fn non_finite_waypoints_name_waypoint_joint_and_value() {
             }
         );
         assert!(err.to_string().contains("waypoint 1 joint 1"));
+        assert_eq!(
+            JointPath::from_flat(2, vec![0.0, 0.0, 1.0, bad]).unwrap_err(),
+            err
+        );
     }
 }
 
 #[test]
 fn zero_negative_and_non_finite_limits_are_rejected_with_field_and_value() {
     for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        let err = JointLimits::new(
-            DVector::from_vec(vec![1.0, bad]),
-            DVector::from_element(2, 1.0),
-        )
-        .unwrap_err();
+        let err = rate_limits(&[1.0, bad], &[1.0; 2]).unwrap_err();
         assert_eq!(
             err,
             TimingError::InvalidLimit {
@@ -93,11 +115,7 @@ fn zero_negative_and_non_finite_limits_are_rejected_with_field_and_value() {
                 value: bad.to_string()
             }
         );
-        let err = JointLimits::new(
-            DVector::from_element(2, 1.0),
-            DVector::from_vec(vec![bad, 1.0]),
-        )
-        .unwrap_err();
+        let err = rate_limits(&[1.0; 2], &[bad, 1.0]).unwrap_err();
         assert_eq!(
             err,
             TimingError::InvalidLimit {
@@ -109,10 +127,47 @@ fn zero_negative_and_non_finite_limits_are_rejected_with_field_and_value() {
     }
 }
 
+/// Limits built directly as `fieldtree_core::JointLimits` may leave a rate at infinity
+/// ("no limit"); every timing entry point refuses that by joint, field and value, since no
+/// time law exists without a finite rate.
 #[test]
-fn limit_vectors_of_wrong_length_are_rejected() {
+fn infinite_rate_limits_are_rejected_at_every_entry_point() {
+    let path = JointPath::from_states(&[[0.0, 0.0], [1.0, 0.5]]).unwrap();
+    let polyline = GeometricPath::polyline(&path);
+    for (field, velocity, acceleration) in [
+        ("velocity", f64::INFINITY, 2.0),
+        ("acceleration", 1.0, f64::INFINITY),
+    ] {
+        let finite = JointLimit {
+            velocity: 1.0,
+            acceleration: 2.0,
+            ..JointLimit::UNLIMITED
+        };
+        let open = JointLimit {
+            velocity,
+            acceleration,
+            ..finite
+        };
+        let limits = JointLimits::new(vec![finite, open]).unwrap();
+        let expected = TimingError::InvalidLimit {
+            field,
+            joint: 1,
+            value: f64::INFINITY.to_string(),
+        };
+        assert_eq!(trapezoidal(&path, &limits).unwrap_err(), expected);
+        assert_eq!(s_curve(&path, &limits).unwrap_err(), expected);
+        assert_eq!(
+            time_optimal(&polyline, &limits, TimeOptimalOptions::default()).unwrap_err(),
+            expected
+        );
+        assert!(expected.to_string().contains("joint 1"));
+    }
+}
+
+#[test]
+fn limit_lists_of_wrong_length_are_rejected() {
     assert!(matches!(
-        JointLimits::new(DVector::from_element(2, 1.0), DVector::from_element(3, 1.0)),
+        rate_limits(&[1.0; 2], &[1.0; 3]),
         Err(TimingError::LimitDimension {
             field: "acceleration",
             expected: 2,
@@ -120,13 +175,13 @@ fn limit_vectors_of_wrong_length_are_rejected() {
         })
     ));
     assert!(matches!(
-        JointLimits::new(DVector::zeros(0), DVector::zeros(0)),
+        rate_limits(&[], &[]),
         Err(TimingError::ZeroJoints { .. })
     ));
-    let path = JointPath::from_rows(&[vec![0.0, 0.0, 0.0], vec![1.0, 0.0, 0.0]]).unwrap();
+    let path = JointPath::from_states(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]).unwrap();
     let limits = unit_limits(2);
     let expected = TimingError::LimitDimension {
-        field: "velocity",
+        field: "joint",
         expected: 3,
         found: 2,
     };
@@ -136,6 +191,22 @@ fn limit_vectors_of_wrong_length_are_rejected() {
         time_optimal(&polyline, &limits, TimeOptimalOptions::default()).unwrap_err(),
         expected
     );
+}
+
+#[test]
+fn sample_buffers_of_wrong_length_are_rejected_by_name() {
+    let path = JointPath::from_states(&[[0.0, 0.0], [1.0, 0.5]]).unwrap();
+    let trajectory = trapezoidal(&path, &unit_limits(2)).unwrap();
+    let mut state = JointState::zeros(3);
+    assert!(matches!(
+        trajectory.sample_into(0.1, &mut state),
+        Err(TimingError::InvalidParameter { field: "state", .. })
+    ));
+    let (mut q, mut dq, mut ddq) = ([0.0; 2], [0.0; 2], [0.0; 1]);
+    assert!(matches!(
+        trajectory.sample_into_slices(0.1, &mut q, &mut dq, &mut ddq),
+        Err(TimingError::InvalidParameter { field: "acceleration", ref value, .. }) if value == "1"
+    ));
 }
 
 #[test]
@@ -227,8 +298,8 @@ fn one_waypoint_gives_a_zero_duration_trajectory_holding_it() {
         assert_eq!(trajectory.duration(), 0.0);
         for t in [-1.0, 0.0, 1.0] {
             let state = trajectory.sample(t).unwrap();
-            assert_eq!(state.position, *path.start());
-            assert_eq!(state.velocity, DVector::zeros(2));
+            assert_eq!(state.position(), path.start());
+            assert_eq!(state.velocity(), [0.0; 2]);
         }
         assert_eq!(trajectory.sample_times(0.008).unwrap(), vec![0.0]);
         let metrics = trajectory_metrics(&trajectory, 1e-3).unwrap();
@@ -268,7 +339,7 @@ fn all_waypoints_equal_is_a_single_point() {
     let limits = unit_limits(1);
     for trajectory in all_profiles(&path, &limits) {
         assert_eq!(trajectory.duration(), 0.0);
-        assert_eq!(trajectory.sample(0.0).unwrap().position, *path.end());
+        assert_eq!(trajectory.sample(0.0).unwrap().position(), path.end());
     }
 }
 
@@ -285,12 +356,12 @@ fn reversal_is_a_stop_not_a_blend() {
         // The turning point is reached exactly, at rest.
         let furthest = samples
             .iter()
-            .map(|(_, s)| s.position[0])
+            .map(|(_, s)| s.position()[0])
             .fold(f64::NEG_INFINITY, f64::max);
         assert!((furthest - 1.0).abs() < 1e-5, "{furthest}");
     }
     // Collinear removal keeps the turning point.
-    assert_eq!(remove_collinear(&path, 1e-9).unwrap().waypoints().len(), 3);
+    assert_eq!(remove_collinear(&path, 1e-9).unwrap().waypoint_count(), 3);
 }
 
 #[test]
@@ -312,7 +383,7 @@ fn near_reversal_is_blended_or_stopped_without_nan() {
 fn input_segment_failing_the_check_is_reported() {
     let path = JointPath::from_rows(&[vec![0.0], vec![1.0], vec![2.0], vec![3.0]]).unwrap();
     // Everything beyond 1.5 is forbidden.
-    let check = |a: &DVector<f64>, b: &DVector<f64>| a[0].max(b[0]) <= 1.5;
+    let check = |a: &[f64], b: &[f64]| a[0].max(b[0]) <= 1.5;
     assert_eq!(
         blend_corners(&path, BlendOptions::with_max_deviation(0.1), check).unwrap_err(),
         TimingError::InvalidInputSegment { segment: 1 }
@@ -326,14 +397,10 @@ fn input_segment_failing_the_check_is_reported() {
 #[test]
 fn huge_and_tiny_magnitudes_stay_finite() {
     let path = JointPath::from_rows(&[vec![0.0, 0.0], vec![1e3, 1e-9], vec![1e3, 1e3]]).unwrap();
-    let limits = JointLimits::new(
-        DVector::from_vec(vec![1e-3, 1e3]),
-        DVector::from_vec(vec![1e4, 1e-2]),
-    )
-    .unwrap();
+    let limits = rate_limits(&[1e-3, 1e3], &[1e4, 1e-2]).unwrap();
     for trajectory in all_profiles(&path, &limits) {
         assert!(trajectory.duration().is_finite() && trajectory.duration() > 0.0);
         let mid = trajectory.sample(0.5 * trajectory.duration()).unwrap();
-        assert!(mid.position.iter().all(|v| v.is_finite()));
+        assert!(mid.position().iter().all(|v| v.is_finite()));
     }
 }

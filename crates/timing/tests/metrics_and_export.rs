@@ -5,18 +5,13 @@ mod common;
 
 use common::{c5_limits, c5_path};
 use fieldtree_timing::{
-    ABRUPT_ANGLE, BlendOptions, DEFAULT_CONTROL_PERIOD, JointLimits, JointPath, TimeOptimalOptions,
-    Trajectory, blend_corners, time_optimal, to_csv, to_json, trajectory_metrics, trapezoidal,
+    ABRUPT_ANGLE, BlendOptions, DEFAULT_CONTROL_PERIOD, JointPath, TimeOptimalOptions, Trajectory,
+    blend_corners, rate_limits, time_optimal, to_csv, to_json, trajectory_metrics, trapezoidal,
 };
-use nalgebra::DVector;
 
 fn one_joint(distance: f64, velocity: f64, acceleration: f64) -> Trajectory {
-    let path = JointPath::from_rows(&[vec![0.0], vec![distance]]).unwrap();
-    let limits = JointLimits::new(
-        DVector::from_element(1, velocity),
-        DVector::from_element(1, acceleration),
-    )
-    .unwrap();
+    let path = JointPath::from_states(&[[0.0], [distance]]).unwrap();
+    let limits = rate_limits(&[velocity], &[acceleration]).unwrap();
     trapezoidal(&path, &limits).unwrap()
 }
 
@@ -71,10 +66,18 @@ fn abrupt_transitions_follow_the_papers_threshold() {
     const { assert!(0.1 > ABRUPT_ANGLE && 0.05 < ABRUPT_ANGLE) };
 }
 
+/// The C5's acceleration limit (the same on every joint in robots/jaka_c5.urdf).
+fn c5_acceleration_limit() -> f64 {
+    let limits = c5_limits();
+    let a = limits.joints()[0].acceleration;
+    assert!(limits.joints().iter().all(|l| l.acceleration == a));
+    a
+}
+
 #[test]
 fn peak_acceleration_of_the_optimum_is_its_limit() {
     let metrics = trajectory_metrics(&blended_c5(), 1e-3).unwrap();
-    let limit = 4.0 * std::f64::consts::PI;
+    let limit = c5_acceleration_limit();
     assert!(metrics.max_peak_acceleration() <= limit * (1.0 + 1e-9));
     assert!(metrics.max_peak_acceleration() >= 0.99 * limit);
 }
@@ -83,7 +86,7 @@ fn peak_acceleration_of_the_optimum_is_its_limit() {
 fn velocity_is_the_derivative_of_position_and_acceleration_of_velocity() {
     let trajectory = blended_c5();
     let h = 1e-6;
-    let a_max = 4.0 * std::f64::consts::PI;
+    let a_max = c5_acceleration_limit();
     let mut smooth_points = 0;
     let steps = 2000;
     for k in 1..steps {
@@ -95,21 +98,24 @@ fn velocity_is_the_derivative_of_position_and_acceleration_of_velocity() {
         );
         for j in 0..6 {
             // q is C¹ with |q̈| ≤ a_max: the central difference is within a_max·h of q̇.
-            let dq = (after.position[j] - before.position[j]) / (2.0 * h);
+            let dq = (after.position()[j] - before.position()[j]) / (2.0 * h);
             assert!(
-                (dq - here.velocity[j]).abs() <= a_max * h + 1e-7,
+                (dq - here.velocity()[j]).abs() <= a_max * h + 1e-7,
                 "t={t} joint {j}"
             );
         }
         // q̇ is only piecewise C¹: compare with q̈ away from acceleration steps.
         let step = (0..6)
-            .map(|j| (after.acceleration[j] - before.acceleration[j]).abs())
+            .map(|j| (after.acceleration()[j] - before.acceleration()[j]).abs())
             .fold(0.0, f64::max);
         if step < 1e-3 {
             smooth_points += 1;
             for j in 0..6 {
-                let ddq = (after.velocity[j] - before.velocity[j]) / (2.0 * h);
-                assert!((ddq - here.acceleration[j]).abs() < 1e-3, "t={t} joint {j}");
+                let ddq = (after.velocity()[j] - before.velocity()[j]) / (2.0 * h);
+                assert!(
+                    (ddq - here.acceleration()[j]).abs() < 1e-3,
+                    "t={t} joint {j}"
+                );
             }
         }
     }
@@ -126,7 +132,7 @@ fn control_period_sampling_ends_on_the_duration() {
     }
     let (t_last, last) = ticks.last().unwrap();
     assert_eq!(*t_last, trajectory.duration());
-    assert_eq!(last.position, *c5_path().end());
+    assert_eq!(last.position(), c5_path().end());
     assert!(trajectory.duration() - ticks[ticks.len() - 2].0 <= DEFAULT_CONTROL_PERIOD);
 }
 
@@ -152,9 +158,9 @@ fn csv_round_trips_every_sample_exactly() {
         assert_eq!(row[0], *t);
         let state = trajectory.sample(*t).unwrap();
         for j in 0..6 {
-            assert_eq!(row[1 + j], state.position[j]);
-            assert_eq!(row[7 + j], state.velocity[j]);
-            assert_eq!(row[13 + j], state.acceleration[j]);
+            assert_eq!(row[1 + j], state.position()[j]);
+            assert_eq!(row[7 + j], state.velocity()[j]);
+            assert_eq!(row[13 + j], state.acceleration()[j]);
         }
     }
 }
@@ -181,7 +187,7 @@ fn json_carries_names_units_and_samples() {
     let state = trajectory.sample(times[k]).unwrap();
     let sample = &samples[k];
     for j in 0..6 {
-        assert_eq!(sample["position"][j].as_f64().unwrap(), state.position[j]);
-        assert_eq!(sample["velocity"][j].as_f64().unwrap(), state.velocity[j]);
+        assert_eq!(sample["position"][j].as_f64().unwrap(), state.position()[j]);
+        assert_eq!(sample["velocity"][j].as_f64().unwrap(), state.velocity()[j]);
     }
 }

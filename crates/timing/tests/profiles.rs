@@ -5,13 +5,12 @@ mod common;
 
 use common::{c5_limits, c5_path, check_limits_and_ends, check_passes_waypoints};
 use fieldtree_timing::{
-    BlendOptions, GeometricPath, JointLimits, JointPath, TimeOptimalOptions, blend_corners,
+    BlendOptions, GeometricPath, JointPath, TimeOptimalOptions, blend_corners, rate_limits,
     time_optimal, trapezoidal,
 };
-use nalgebra::DVector;
 use proptest::prelude::*;
 
-fn free(_: &DVector<f64>, _: &DVector<f64>) -> bool {
+fn free(_: &[f64], _: &[f64]) -> bool {
     true
 }
 
@@ -29,14 +28,13 @@ fn trapezoidal_c5_path_respects_limits_and_stops_at_every_waypoint() {
 #[test]
 fn trapezoidal_single_segment_matches_closed_form() {
     // 2 rad at 1 rad/s, 2 rad/s²: 0.5 s ramp (0.25 rad), 1.5 rad cruise (1.5 s), 0.5 s ramp.
-    let path = JointPath::from_rows(&[vec![0.0], vec![2.0]]).unwrap();
-    let limits =
-        JointLimits::new(DVector::from_element(1, 1.0), DVector::from_element(1, 2.0)).unwrap();
+    let path = JointPath::from_states(&[[0.0], [2.0]]).unwrap();
+    let limits = rate_limits(&[1.0], &[2.0]).unwrap();
     let trajectory = trapezoidal(&path, &limits).unwrap();
     assert!((trajectory.duration() - 2.5).abs() < 1e-12);
     let mid = trajectory.sample(1.25).unwrap();
-    assert!((mid.position[0] - 1.0).abs() < 1e-12);
-    assert!((mid.velocity[0] - 1.0).abs() < 1e-12);
+    assert!((mid.position()[0] - 1.0).abs() < 1e-12);
+    assert!((mid.velocity()[0] - 1.0).abs() < 1e-12);
     check_limits_and_ends(&trajectory, &limits, &path);
 }
 
@@ -83,7 +81,9 @@ fn time_optimal_is_tight_some_joint_reaches_a_limit() {
     let samples = trajectory.sample_at_period(1e-3).unwrap();
     let best_acceleration_use = samples
         .iter()
-        .flat_map(|(_, s)| (0..6).map(|j| s.acceleration[j].abs() / limits.acceleration()[j]))
+        .flat_map(|(_, s)| {
+            (0..6).map(|j| s.acceleration()[j].abs() / limits.joints()[j].acceleration)
+        })
         .fold(0.0, f64::max);
     assert!(best_acceleration_use > 0.99, "{best_acceleration_use}");
 }
@@ -126,13 +126,9 @@ fn tight_blend_at_sharp_corner_can_be_slower_than_stopping() {
         vec![-1.6858460105240174, -1.0435245369204356, 0.0],
     ])
     .unwrap();
-    let limits = JointLimits::new(
-        DVector::from_vec(vec![
-            0.8307579295963425,
-            0.7487568093149516,
-            0.9925567071552014,
-        ]),
-        DVector::from_element(3, 0.5),
+    let limits = rate_limits(
+        &[0.8307579295963425, 0.7487568093149516, 0.9925567071552014],
+        &[0.5; 3],
     )
     .unwrap();
     let baseline = trapezoidal(&path, &limits).unwrap().duration();
@@ -166,7 +162,7 @@ proptest! {
         deviation in 0.0..0.4f64,
     ) {
         let path = random_path(rows);
-        let limits = JointLimits::new(DVector::from_vec(velocity), DVector::from_vec(acceleration)).unwrap();
+        let limits = rate_limits(&velocity, &acceleration).unwrap();
         let baseline = trapezoidal(&path, &limits).unwrap();
         check_limits_and_ends(&baseline, &limits, &path);
 
