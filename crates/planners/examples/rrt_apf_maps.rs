@@ -8,7 +8,10 @@
 use std::path::Path;
 
 use fieldtree_collision::{RepulsionSource, RepulsiveField, World2, WorldSpec2};
-use fieldtree_planners::{Budget, Planner, Problem, Rrt, RrtApf, RrtApfParams, RrtParams, metrics};
+use fieldtree_planners::{
+    Budget, Fallback, MoveBound, PassageGuard, Planner, Problem, Rrt, RrtApf, RrtApfParams,
+    RrtParams, metrics,
+};
 use fieldtree_sampling::BiasKind;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -91,14 +94,36 @@ fn main() {
     })
     .unwrap();
     println!("{seeds} seeds, MaxIter {max_iter}");
+    let guards = [
+        ("paper (section 2.4 as written)", PassageGuard::PAPER),
+        (
+            "fallback only",
+            PassageGuard {
+                fallback: Fallback::Unpushed,
+                move_bound: MoveBound::Step,
+            },
+        ),
+        (
+            "clearance bound only",
+            PassageGuard {
+                fallback: Fallback::Discard,
+                move_bound: MoveBound::Clearance,
+            },
+        ),
+        ("both (default)", PassageGuard::default()),
+    ];
     for (name, world) in &maps {
         println!(
-            "{name:15} rrt      {}",
+            "{name:15} {:32} {}",
+            "rrt",
             summary(&rrt, world, seeds, max_iter)
         );
-        println!(
-            "{name:15} rrt_apf  {}",
-            summary(&rrt_apf, world, seeds, max_iter)
-        );
+        for (label, guard) in guards {
+            let planner = rrt_apf.with_passage_guard(guard);
+            println!(
+                "{name:15} rrt_apf {label:24} {}",
+                summary(&planner, world, seeds, max_iter)
+            );
+        }
     }
 }

@@ -39,6 +39,7 @@
 #![warn(missing_docs)]
 
 mod apf;
+mod guidance;
 pub mod metrics;
 mod nearest;
 mod rrt;
@@ -49,6 +50,7 @@ pub use apf::{Apf, ApfParams};
 pub use fieldtree_core::{
     Budget, Clock, ParamError, PlanError, Planner, Problem, SearchStats, Solution, Tree,
 };
+pub use guidance::{ApfGuidance, Fallback, Guidance, MoveBound, PassageGuard, Unguided};
 pub use nearest::NearestIndex;
 pub use rrt::{Rrt, RrtParams};
 pub use rrt_apf::{RrtApf, RrtApfParams};

@@ -4,7 +4,8 @@ use fieldtree_core::{Budget, ParamError, PlanError, Planner, Problem, Solution};
 use fieldtree_core::{MotionValidity, PointValidity, StateSpace, positive, probability};
 use rand::Rng;
 
-use crate::tree_search::{Growth, NoField};
+use crate::guidance::{Guidance, Unguided};
+use crate::tree_search::Growth;
 
 /// Parameters of [`Rrt`], in world units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,9 +54,15 @@ impl RrtParams {
 /// assert_eq!(solution.path.first(), Some(&[10.0, 10.0]));
 /// assert_eq!(solution.path.last(), Some(&[90.0, 10.0]));
 /// ```
+///
+/// The type parameter is the [`Guidance`] between sampling and adding a
+/// node: [`Unguided`] (Algorithm 1, the default) or, through
+/// [`Rrt::with_guidance`], any other, such as [`ApfGuidance`](crate::ApfGuidance)
+/// (which is [`RrtApf`](crate::RrtApf)'s loop).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rrt {
+pub struct Rrt<G = Unguided> {
     params: RrtParams,
+    guidance: G,
 }
 
 impl Rrt {
@@ -64,19 +71,37 @@ impl Rrt {
     /// # Errors
     /// The first parameter out of range.
     pub fn new(params: RrtParams) -> Result<Self, ParamError> {
+        Rrt::with_guidance(params, Unguided)
+    }
+}
+
+impl<G> Rrt<G> {
+    /// An RRT whose samples and new nodes go through `guidance`. Validate a
+    /// guidance's own parameters first (for example
+    /// [`ApfGuidance::validate`](crate::ApfGuidance::validate)).
+    ///
+    /// # Errors
+    /// The first parameter out of range.
+    pub fn with_guidance(params: RrtParams, guidance: G) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(Self { params })
+        Ok(Self { params, guidance })
     }
 
     /// The parameters.
     pub fn params(&self) -> &RrtParams {
         &self.params
     }
+
+    /// The guidance.
+    pub fn guidance(&self) -> &G {
+        &self.guidance
+    }
 }
 
-impl<const N: usize, W> Planner<N, W> for Rrt
+impl<const N: usize, W, G> Planner<N, W> for Rrt<G>
 where
     W: StateSpace<N> + PointValidity<N> + MotionValidity<N>,
+    G: Guidance<N, W>,
 {
     fn solve<R: Rng + ?Sized>(
         &self,
@@ -88,7 +113,7 @@ where
             step: self.params.step,
             goal_sample_rate: self.params.goal_sample_rate,
             goal_region: self.params.goal_region,
-            hooks: NoField,
+            guidance: &self.guidance,
         }
         .run(problem, rng, budget)
     }

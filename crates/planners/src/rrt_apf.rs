@@ -1,12 +1,14 @@
 //! RRT+APF, the paper's Algorithm 3 with section 2.4's repulsive re-selection.
 
 use fieldtree_core::{Budget, ParamError, PlanError, Planner, Problem, Solution};
-use fieldtree_core::{MotionValidity, PointValidity, PotentialField, RepulsiveField, StateSpace};
-use fieldtree_core::{non_negative, positive, probability};
-use fieldtree_sampling::{AttractiveBias, BiasKind};
+use fieldtree_core::{Clearance, MotionValidity, PointValidity, PotentialField};
+use fieldtree_core::{RepulsiveField, StateSpace};
+use fieldtree_core::{positive, probability};
+use fieldtree_sampling::BiasKind;
 use rand::Rng;
 
-use crate::tree_search::{FieldHooks, Growth, Reselection};
+use crate::guidance::{ApfGuidance, PassageGuard};
+use crate::tree_search::Growth;
 
 /// Parameters of [`RrtApf`], in world units except the gains (field units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,12 +44,21 @@ impl RrtApfParams {
         positive("step", self.step)?;
         probability("goal_sample_rate", self.goal_sample_rate)?;
         positive("goal_region", self.goal_region)?;
-        non_negative("k_att", self.k_att)?;
-        non_negative("k_rep", self.repulsion.gain)?;
-        positive("influence_dist", self.repulsion.influence)?;
-        positive("unit", self.repulsion.unit)?;
-        non_negative("too_close", self.too_close)?;
-        positive("max_push", self.max_push)
+        self.guidance(PassageGuard::default()).validate()
+    }
+
+    /// The field part of these parameters, as the [`ApfGuidance`] every tree
+    /// planner of this crate accepts, with re-selection's `passage` guard.
+    pub fn guidance(&self, passage: PassageGuard) -> ApfGuidance {
+        ApfGuidance {
+            bias: self.bias,
+            k_att: self.k_att,
+            repulsion: self.repulsion,
+            too_close: self.too_close,
+            max_push: self.max_push,
+            reselect_attempts: self.reselect_attempts,
+            passage,
+        }
     }
 }
 
@@ -55,6 +66,13 @@ impl RrtApfParams {
 /// attractive field (and away from obstacles by the repulsive one), and a new
 /// node that collides or comes too close is pushed out by the repulsive field
 /// and checked again, instead of being thrown away.
+///
+/// Beyond the paper, a push of a free node goes no farther than the node's
+/// clearance, and when every push fails the node is kept as steered if its
+/// motion is free ([`PassageGuard::default`]; [`RrtApf::with_passage_guard`]
+/// with [`PassageGuard::PAPER`] runs section 2.4 as written). Without that, a
+/// gap narrower than a push is almost never crossed: see docs/decisions.md,
+/// "RRT+APF through narrow passages".
 ///
 /// # Example
 /// ```
@@ -86,6 +104,7 @@ impl RrtApfParams {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RrtApf {
     params: RrtApfParams,
+    passage: PassageGuard,
 }
 
 impl RrtApf {
@@ -95,18 +114,32 @@ impl RrtApf {
     /// The first parameter out of range.
     pub fn new(params: RrtApfParams) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(Self { params })
+        Ok(Self {
+            params,
+            passage: PassageGuard::default(),
+        })
+    }
+
+    /// The same planner with another narrow-passage guard (default
+    /// [`PassageGuard::default`]).
+    pub fn with_passage_guard(self, passage: PassageGuard) -> Self {
+        Self { passage, ..self }
     }
 
     /// The parameters.
     pub fn params(&self) -> &RrtApfParams {
         &self.params
     }
+
+    /// The field part of the parameters, with the passage guard in use.
+    pub fn guidance(&self) -> ApfGuidance {
+        self.params.guidance(self.passage)
+    }
 }
 
 impl<const N: usize, W> Planner<N, W> for RrtApf
 where
-    W: StateSpace<N> + PointValidity<N> + MotionValidity<N> + PotentialField<N>,
+    W: StateSpace<N> + PointValidity<N> + MotionValidity<N> + PotentialField<N> + Clearance<N>,
 {
     fn solve<R: Rng + ?Sized>(
         &self,
@@ -119,22 +152,7 @@ where
             step: p.step,
             goal_sample_rate: p.goal_sample_rate,
             goal_region: p.goal_region,
-            hooks: FieldHooks {
-                bias: AttractiveBias {
-                    kind: p.bias,
-                    goal: problem.goal,
-                    gain: p.k_att,
-                    step: p.step,
-                    unit: p.repulsion.unit,
-                    repulsion: Some(p.repulsion),
-                },
-                reselection: Reselection {
-                    field: p.repulsion,
-                    too_close: p.too_close,
-                    max_push: p.max_push,
-                    attempts: p.reselect_attempts,
-                },
-            },
+            guidance: self.guidance(),
         }
         .run(problem, rng, budget)
     }

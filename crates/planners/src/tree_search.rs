@@ -2,134 +2,28 @@
 //!
 //! Both draw a sample, extend the nearest node one step toward it, keep the
 //! new node if the motion is free, and finish by connecting to the goal. RRT+APF
-//! adds two hooks: the attractive bias of the sample (line 13) and section 2.4's
-//! repulsive re-selection of a new node that collides or comes too close. Sharing
-//! the loop means a comparison between them measures those hooks and nothing else.
-//! The hooks are a type parameter, so plain RRT's loop neither carries nor
-//! asks the world for a potential field.
+//! adds two hooks ([`ApfGuidance`](crate::ApfGuidance)): the attractive bias of
+//! the sample (line 13) and section 2.4's repulsive re-selection of a new node
+//! that collides or comes too close. Sharing the loop means a comparison between
+//! them measures those hooks and nothing else. The hooks are a type parameter
+//! ([`Guidance`]), so plain RRT's loop neither carries nor asks the world for a
+//! potential field. RRT-Connect and RRT* share its sampler, [`steer`] and the
+//! nearest-neighbour index.
 
 use fieldtree_core::vector;
 use fieldtree_core::{Budget, Clock, PlanError, Problem, SearchStats, Solution, Tree};
-use fieldtree_core::{MotionValidity, PointValidity, PotentialField, RepulsiveField, StateSpace};
-use fieldtree_sampling::{AttractiveBias, GoalBiasedSampler};
+use fieldtree_core::{MotionValidity, PointValidity, StateSpace};
+use fieldtree_sampling::GoalBiasedSampler;
 use rand::Rng;
 
+use crate::guidance::Guidance;
 use crate::nearest::NearestIndex;
 
-/// Section 2.4: how a colliding or too-close new node is pushed out.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Reselection {
-    pub field: RepulsiveField,
-    pub too_close: f64,
-    pub max_push: f64,
-    pub attempts: usize,
-}
-
-/// What a growth loop does between drawing a sample and adding a node.
-pub(crate) trait Hooks<const N: usize, W: ?Sized> {
-    /// The point to extend toward, for a raw sample.
-    fn target(&self, q_rand: &[f64; N], world: &W) -> [f64; N];
-
-    /// The node to add for a steered `q_new` from `near`, or `None`.
-    fn accept(
-        &self,
-        world: &W,
-        near: &[f64; N],
-        q_new: [f64; N],
-        stats: &mut SearchStats,
-    ) -> Option<[f64; N]>;
-}
-
-/// Algorithm 1: the raw sample, and a node only if its motion is free.
-pub(crate) struct NoField;
-
-impl<const N: usize, W: MotionValidity<N> + ?Sized> Hooks<N, W> for NoField {
-    #[inline]
-    fn target(&self, q_rand: &[f64; N], _world: &W) -> [f64; N] {
-        *q_rand
-    }
-
-    #[inline]
-    fn accept(
-        &self,
-        world: &W,
-        near: &[f64; N],
-        q_new: [f64; N],
-        stats: &mut SearchStats,
-    ) -> Option<[f64; N]> {
-        stats.collision_checks += 1;
-        world.motion_valid(near, &q_new).then_some(q_new)
-    }
-}
-
-/// Algorithm 3: the attractive bias of the sample and section 2.4's
-/// repulsive re-selection of the new node.
-pub(crate) struct FieldHooks<const N: usize> {
-    pub bias: AttractiveBias<N>,
-    pub reselection: Reselection,
-}
-
-impl<const N: usize, W> Hooks<N, W> for FieldHooks<N>
-where
-    W: StateSpace<N> + MotionValidity<N> + PotentialField<N> + ?Sized,
-{
-    #[inline]
-    fn target(&self, q_rand: &[f64; N], world: &W) -> [f64; N] {
-        self.bias.apply(q_rand, world)
-    }
-
-    #[inline]
-    fn accept(
-        &self,
-        world: &W,
-        near: &[f64; N],
-        q_new: [f64; N],
-        stats: &mut SearchStats,
-    ) -> Option<[f64; N]> {
-        let re = &self.reselection;
-        let mut q_new = q_new;
-        for attempt in 0..=re.attempts {
-            let push = world.repulsion(&q_new, &re.field);
-            let too_close = push.closest < re.too_close;
-            if !too_close {
-                stats.collision_checks += 1;
-                if world.motion_valid(near, &q_new) {
-                    return Some(q_new);
-                }
-            }
-            if attempt == re.attempts || push.acting == 0 {
-                // Out of attempts, or nothing to push with. A too-close node
-                // that is free is still better than none: the paper re-selects
-                // it, it does not forbid it.
-                if too_close {
-                    stats.collision_checks += 1;
-                    return world.motion_valid(near, &q_new).then_some(q_new);
-                }
-                return None;
-            }
-            let len = vector::norm(&push.force);
-            let scale = if len > re.max_push {
-                re.max_push / len
-            } else {
-                1.0
-            };
-            q_new = world
-                .bounds()
-                .clamp(&vector::add_scaled(&q_new, &push.force, scale));
-            stats.reselections += 1;
-            if q_new == *near {
-                return None;
-            }
-        }
-        None
-    }
-}
-
-pub(crate) struct Growth<H> {
+pub(crate) struct Growth<G> {
     pub step: f64,
     pub goal_sample_rate: f64,
     pub goal_region: f64,
-    pub hooks: H,
+    pub guidance: G,
 }
 
 /// `from` moved at most `step` toward `to`.
@@ -143,7 +37,7 @@ pub(crate) fn steer<const N: usize>(from: &[f64; N], to: &[f64; N], step: f64) -
     }
 }
 
-impl<H> Growth<H> {
+impl<G> Growth<G> {
     pub(crate) fn run<const N: usize, W, R: Rng + ?Sized>(
         &self,
         problem: &Problem<'_, N, W>,
@@ -152,7 +46,7 @@ impl<H> Growth<H> {
     ) -> Result<Solution<N>, PlanError<N>>
     where
         W: StateSpace<N> + PointValidity<N> + MotionValidity<N> + ?Sized,
-        H: Hooks<N, W>,
+        G: Guidance<N, W>,
     {
         let clock = Clock::start(budget);
         problem.check()?;
@@ -178,7 +72,7 @@ impl<H> Growth<H> {
                 });
             }
             let q_rand = sampler.sample_tagged(rng).0;
-            let target = self.hooks.target(&q_rand, world);
+            let target = self.guidance.target(world, &q_rand, &goal, self.step);
             let Some((near_id, _)) = index.nearest(&target) else {
                 unreachable!("the index always holds the root");
             };
@@ -187,7 +81,7 @@ impl<H> Growth<H> {
             let accepted = if q_new == near {
                 None
             } else {
-                self.hooks.accept(world, &near, q_new, &mut stats)
+                self.guidance.accept(world, &near, q_new, &mut stats)
             };
             let Some(q_new) = accepted else {
                 stats.rejected += 1;
