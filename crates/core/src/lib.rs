@@ -81,8 +81,8 @@ pub mod vector;
 pub use field::{PotentialField, Repulsion, RepulsionSource, RepulsiveField};
 pub use limits::{JointLimit, JointLimits, LimitError};
 pub use plan::{
-    Budget, Clock, ParamError, PlanError, Planner, Problem, SearchStats, Solution, Tree,
-    non_negative, positive, probability,
+    Budget, Clock, CostSample, ParamError, PlanError, Planner, Problem, SearchStats, Solution,
+    Tree, non_negative, positive, probability,
 };
 pub use space::{Bounds, BoxSpace, StateSpace};
 pub use validity::{Clearance, MotionCheck, MotionValidity, PointValidity};

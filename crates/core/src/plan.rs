@@ -205,6 +205,19 @@ pub struct Solution<const N: usize> {
     pub elapsed: Duration,
 }
 
+/// One point of an anytime planner's record of cost against time: the best
+/// path's cost (length) once `iterations` loop iterations and `elapsed` time
+/// had passed. A record holds one sample per improvement, in order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CostSample {
+    /// Loop iterations run when the cost was reached.
+    pub iterations: usize,
+    /// Time since the planner started.
+    pub elapsed: Duration,
+    /// The best path's cost then.
+    pub cost: f64,
+}
+
 /// Why a planner returned no path. Never a path that does not reach the goal.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError<const N: usize> {

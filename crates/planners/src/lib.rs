@@ -40,17 +40,23 @@
 
 mod apf;
 mod guidance;
+mod informed;
 pub mod metrics;
 mod nearest;
 mod rrt;
 mod rrt_apf;
+mod rrt_connect;
+mod rrt_star;
 mod tree_search;
 
 pub use apf::{Apf, ApfParams};
 pub use fieldtree_core::{
-    Budget, Clock, ParamError, PlanError, Planner, Problem, SearchStats, Solution, Tree,
+    Budget, Clock, CostSample, ParamError, PlanError, Planner, Problem, SearchStats, Solution, Tree,
 };
 pub use guidance::{ApfGuidance, Fallback, Guidance, MoveBound, PassageGuard, Unguided};
+pub use informed::ProlateHyperspheroid;
 pub use nearest::NearestIndex;
 pub use rrt::{Rrt, RrtParams};
 pub use rrt_apf::{RrtApf, RrtApfParams};
+pub use rrt_connect::{RrtConnect, RrtConnectParams};
+pub use rrt_star::{AnytimeSolution, InformedRrtStar, RrtStar, RrtStarParams, Termination};

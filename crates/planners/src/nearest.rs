@@ -59,6 +59,30 @@ impl<const N: usize> NearestIndex<N> {
         best.map(|(id, d2)| (id, d2.sqrt()))
     }
 
+    /// Calls `visit(id, distance)` for every node within `radius` of `q`
+    /// (boundary included), in no particular order, without allocating.
+    /// RRT*'s choose-parent and rewire neighbourhood.
+    #[inline]
+    pub fn within(&self, q: &[f64; N], radius: f64, mut visit: impl FnMut(usize, f64)) {
+        let r2 = radius * radius;
+        if self.tree.size() > 0 {
+            self.tree
+                .query(q)
+                .within::<SquaredEuclidean<f64>>(r2)
+                .unsorted()
+                .visit(|hit| {
+                    // kiddo's SquaredEuclidean reports the squared distance.
+                    visit(hit.item as usize, hit.distance.sqrt());
+                });
+        }
+        for (p, id) in &self.overflow {
+            let d2 = p.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+            if d2 <= r2 {
+                visit(*id, d2.sqrt());
+            }
+        }
+    }
+
     /// Number of indexed nodes.
     pub fn len(&self) -> usize {
         self.tree.size() + self.overflow.len()
@@ -95,6 +119,37 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             assert!((d - best).abs() < 1e-9);
             assert!((fieldtree_core::vector::distance(&points[id], &q) - best).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn within_matches_a_linear_scan() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let mut index = NearestIndex::<2>::default();
+        let mut points = Vec::new();
+        for i in 0..2000 {
+            // Every fourth point on one line, so some go to the side list.
+            let p = if i % 4 == 0 {
+                [0.0, i as f64 * 0.01]
+            } else {
+                [rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)]
+            };
+            index.insert(&p, i).unwrap();
+            points.push(p);
+        }
+        for _ in 0..300 {
+            let q = [rng.random_range(-5.0..105.0), rng.random_range(-5.0..105.0)];
+            let r = rng.random_range(0.0..15.0);
+            let mut got = Vec::new();
+            index.within(&q, r, |id, d| {
+                assert!((fieldtree_core::vector::distance(&points[id], &q) - d).abs() < 1e-9);
+                got.push(id);
+            });
+            got.sort_unstable();
+            let want: Vec<usize> = (0..points.len())
+                .filter(|&i| fieldtree_core::vector::distance(&points[i], &q) <= r)
+                .collect();
+            assert_eq!(got, want);
         }
     }
 
