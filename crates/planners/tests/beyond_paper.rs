@@ -9,8 +9,8 @@ use std::path::Path;
 
 use fieldtree_collision::{World2, World3, WorldSpec2, WorldSpec3};
 use fieldtree_planners::{
-    ApfGuidance, Budget, InformedRrtStar, PlanError, Planner, Problem, RrtConnect,
-    RrtConnectParams, RrtStar, RrtStarParams, Termination, metrics,
+    ApfGuidance, Budget, InformedRrtStar, PlanError, Planner, Problem, Rrt, RrtConnect,
+    RrtConnectParams, RrtParams, RrtStar, RrtStarParams, Termination, metrics,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -286,4 +286,199 @@ fn rrt_star_and_informed_rrt_star_plain_and_with_the_field() {
     let guided = InformedRrtStar::with_guidance(p, field).unwrap();
     let (rate, _) = audit("informed+apf 3d", &b, &guided, SEEDS, budget);
     assert!(rate >= 0.95, "{rate}");
+}
+
+/// The best cost an anytime record shows after `budget` iterations.
+fn cost_at(record: &[fieldtree_planners::CostSample], budget: usize) -> Option<f64> {
+    record
+        .iter()
+        .take_while(|s| s.iterations <= budget)
+        .last()
+        .map(|s| s.cost)
+}
+
+#[test]
+fn rrt_star_cost_falls_with_budget_and_ends_below_rrt() {
+    let a = env_a();
+    let problem = Problem::new(&a.world, a.start, a.goal);
+    let star = RrtStar::new(star_params(50.0, 60.0, Termination::Anytime)).unwrap();
+    let rrt = Rrt::new(RrtParams {
+        step: 50.0,
+        goal_sample_rate: 0.15,
+        goal_region: 60.0,
+    })
+    .unwrap();
+    let budgets = [500, 1500, 4000];
+    let mut sums = [0.0; 3];
+    let mut rrt_sum = 0.0;
+    for seed in 0..SEEDS {
+        let rng = || ChaCha8Rng::seed_from_u64(seed);
+        let run = star
+            .solve_anytime(&problem, &mut rng(), &Budget::iterations(budgets[2]))
+            .unwrap();
+        let final_cost = metrics::path_length(&run.solution.path);
+        assert!((final_cost - run.record.last().unwrap().cost).abs() < 1e-6);
+        assert!(run.record.windows(2).all(|w| w[1].cost < w[0].cost
+            && w[1].iterations > w[0].iterations
+            && w[1].elapsed >= w[0].elapsed));
+        for (k, &b) in budgets.iter().enumerate() {
+            // A search with a smaller budget is this search's prefix: check
+            // that on the smallest budget, then read the others off the record.
+            let c = cost_at(&run.record, b).expect("a path within 500 iterations");
+            if k == 0 {
+                let short = star
+                    .solve_anytime(&problem, &mut rng(), &Budget::iterations(b))
+                    .unwrap();
+                assert_eq!(short.record.last().unwrap().cost, c);
+            }
+            sums[k] += c;
+        }
+        rrt_sum += metrics::path_length(
+            &rrt.solve(&problem, &mut rng(), &Budget::iterations(6000))
+                .unwrap()
+                .path,
+        );
+    }
+    let n = SEEDS as f64;
+    let means = sums.map(|s| s / n);
+    let rrt_mean = rrt_sum / n;
+    eprintln!("rrt* mean cost at {budgets:?} iterations: {means:?}; rrt {rrt_mean:.1}");
+    assert!(means[0] >= means[1] && means[1] >= means[2], "{means:?}");
+    assert!(means[2] < rrt_mean, "{means:?} vs rrt {rrt_mean}");
+}
+
+#[test]
+fn informed_rrt_star_reaches_a_cost_in_fewer_iterations_on_an_open_map() {
+    let world = toml::from_str::<WorldSpec2>(
+        "bounds = { min = [0.0, 0.0], max = [1000.0, 1000.0] }\nobstacles = []",
+    )
+    .unwrap()
+    .build()
+    .unwrap();
+    let (start, goal) = ([50.0, 50.0], [950.0, 950.0]);
+    let problem = Problem::new(&world, start, goal);
+    let c_min = 900.0 * 2f64.sqrt();
+    let target = 1.01 * c_min;
+    let budget = 3000;
+    let p = star_params(50.0, 60.0, Termination::Anytime);
+    let iterations_to_target = |record: &[fieldtree_planners::CostSample]| {
+        // Not reached: counted as the whole budget plus one.
+        record
+            .iter()
+            .find(|s| s.cost <= target)
+            .map_or(budget + 1, |s| s.iterations)
+    };
+    let (mut star_sum, mut informed_sum) = (0, 0);
+    for seed in 0..SEEDS {
+        let b = Budget::iterations(budget);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let star = RrtStar::new(p)
+            .unwrap()
+            .solve_anytime(&problem, &mut rng, &b)
+            .unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let informed = InformedRrtStar::new(p)
+            .unwrap()
+            .solve_anytime(&problem, &mut rng, &b)
+            .unwrap();
+        // Identical until the first path: same first record.
+        assert_eq!(star.record[0].cost, informed.record[0].cost);
+        star_sum += iterations_to_target(&star.record);
+        informed_sum += iterations_to_target(&informed.record);
+    }
+    let n = SEEDS as f64;
+    let (s, i) = (star_sum as f64 / n, informed_sum as f64 / n);
+    eprintln!("iterations to {target:.1} (c_min {c_min:.1}): rrt* {s:.0}, informed {i:.0}");
+    assert!(i <= s, "informed {i} vs rrt* {s}");
+}
+
+#[test]
+fn bad_parameters_are_named_and_time_limits_are_honoured() {
+    let field = ApfGuidance::table1(100.0);
+    let e = RrtConnect::new(RrtConnectParams {
+        step: f64::NAN,
+        goal_sample_rate: 0.0,
+    })
+    .unwrap_err();
+    assert_eq!(e.field, "step");
+    let e = RrtConnect::new(RrtConnectParams {
+        step: 1.0,
+        goal_sample_rate: 1.5,
+    })
+    .unwrap_err();
+    assert_eq!((e.field, e.value), ("goal_sample_rate", 1.5));
+    for (field_name, p) in [
+        (
+            "step",
+            RrtStarParams {
+                step: -1.0,
+                ..star_params(50.0, 60.0, Termination::Anytime)
+            },
+        ),
+        (
+            "goal_region",
+            RrtStarParams {
+                goal_region: f64::INFINITY,
+                ..star_params(50.0, 60.0, Termination::Anytime)
+            },
+        ),
+        (
+            "rewire_factor",
+            RrtStarParams {
+                rewire_factor: 0.5,
+                ..star_params(50.0, 60.0, Termination::Anytime)
+            },
+        ),
+        (
+            "rewire_factor",
+            RrtStarParams {
+                rewire_factor: f64::NAN,
+                ..star_params(50.0, 60.0, Termination::Anytime)
+            },
+        ),
+    ] {
+        assert_eq!(RrtStar::new(p).unwrap_err().field, field_name);
+        assert_eq!(
+            InformedRrtStar::with_guidance(p, field).unwrap_err().field,
+            field_name
+        );
+    }
+    let bad = ApfGuidance {
+        max_push: 0.0,
+        ..field
+    };
+    assert_eq!(bad.validate().unwrap_err().field, "max_push");
+
+    // A 20 ms limit on a search of ten million iterations ends it.
+    let a = env_a();
+    let problem = Problem::new(&a.world, a.start, a.goal);
+    let budget = Budget {
+        max_iterations: 10_000_000,
+        time_limit: Some(std::time::Duration::from_millis(20)),
+    };
+    let started = std::time::Instant::now();
+    let star = RrtStar::new(star_params(50.0, 60.0, Termination::Anytime)).unwrap();
+    let run = star.solve_anytime(&problem, &mut ChaCha8Rng::seed_from_u64(1), &budget);
+    assert!(started.elapsed() < std::time::Duration::from_secs(2));
+    // Anytime: the limit ends the search and the best path is returned.
+    let run = run.unwrap();
+    assert!(run.solution.stats.iterations < 10_000_000);
+    let started = std::time::Instant::now();
+    let blocked = toml::from_str::<WorldSpec2>(
+        r#"bounds = { min = [0.0, 0.0], max = [1000.0, 1000.0] }
+           [[obstacles]]
+           shape = "rect"
+           min = [400.0, 0.0]
+           max = [600.0, 1000.0]"#,
+    )
+    .unwrap()
+    .build()
+    .unwrap();
+    let problem = Problem::new(&blocked, [50.0, 50.0], [950.0, 950.0]);
+    let connect = RrtConnect::new(connect_params(50.0)).unwrap();
+    let e = connect
+        .solve(&problem, &mut ChaCha8Rng::seed_from_u64(1), &budget)
+        .unwrap_err();
+    assert!(matches!(e, PlanError::TimeExhausted { .. }), "{e}");
+    assert!(started.elapsed() < std::time::Duration::from_secs(2));
 }
