@@ -15,7 +15,8 @@ use fieldtree_collision::{
     vector,
 };
 use fieldtree_planners::{
-    Budget, NearestIndex, Planner, Problem, Rrt, RrtApf, RrtApfParams, RrtParams,
+    Budget, InformedRrtStar, NearestIndex, Planner, Problem, Rrt, RrtApf, RrtApfParams, RrtConnect,
+    RrtConnectParams, RrtParams, RrtStar, RrtStarParams, Termination,
 };
 use fieldtree_sampling::BiasKind;
 use rand::{RngExt, SeedableRng};
@@ -78,6 +79,61 @@ fn planners(c: &mut Criterion) {
             seed += 1;
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             black_box(rrt.solve(&problem, &mut rng, &budget).ok())
+        })
+    });
+    // The planners beyond the paper, in the same group and run. RRT-Connect
+    // and RRT* to their first path; the anytime planners for a fixed 2000
+    // iterations (their cost is the whole budget, not the first path).
+    let connect = RrtConnect::new(RrtConnectParams {
+        step: 50.0,
+        goal_sample_rate: 0.0,
+    })
+    .unwrap();
+    let star = |termination| RrtStarParams {
+        step: 50.0,
+        goal_sample_rate: 0.15,
+        goal_region: 60.0,
+        rewire_factor: 1.1,
+        termination,
+    };
+    let star_first = RrtStar::new(star(Termination::FirstSolution)).unwrap();
+    let star_anytime = RrtStar::new(star(Termination::Anytime)).unwrap();
+    let informed_anytime = InformedRrtStar::new(star(Termination::Anytime)).unwrap();
+    let anytime_budget = Budget::iterations(2000);
+    let mut seed = 0u64;
+    g.bench_function("rrt_connect", |b| {
+        b.iter(|| {
+            seed += 1;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            black_box(connect.solve(&problem, &mut rng, &budget).ok())
+        })
+    });
+    let mut seed = 0u64;
+    g.bench_function("rrt_star_first_path", |b| {
+        b.iter(|| {
+            seed += 1;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            black_box(star_first.solve(&problem, &mut rng, &budget).ok())
+        })
+    });
+    let mut seed = 0u64;
+    g.bench_function("rrt_star_anytime_2000", |b| {
+        b.iter(|| {
+            seed += 1;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            black_box(star_anytime.solve(&problem, &mut rng, &anytime_budget).ok())
+        })
+    });
+    let mut seed = 0u64;
+    g.bench_function("informed_rrt_star_anytime_2000", |b| {
+        b.iter(|| {
+            seed += 1;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            black_box(
+                informed_anytime
+                    .solve(&problem, &mut rng, &anytime_budget)
+                    .ok(),
+            )
         })
     });
     g.finish();

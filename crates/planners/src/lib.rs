@@ -1,17 +1,44 @@
-//! The paper's three planners, generic over dimension.
+//! The paper's three planners and three beyond it, generic over dimension.
 //!
+//! The paper's:
 //! - [`Rrt`]: Algorithm 1.
 //! - [`Apf`]: Algorithm 2, gradient descent on eqs 1–2, with local minima and
 //!   oscillations reported as typed failures.
-//! - [`RrtApf`]: Algorithm 3 with section 2.4's repulsive re-selection.
+//! - [`RrtApf`]: Algorithm 3 with section 2.4's repulsive re-selection, with
+//!   a narrow-passage guard ([`PassageGuard`]) beyond the paper.
+//!
+//! Beyond it:
+//! - [`RrtConnect`]: two trees, extend and connect (Kuffner & LaValle 2000).
+//! - [`RrtStar`]: choose-parent and rewire within the shrinking radius of
+//!   Karaman & Frazzoli (2011).
+//! - [`InformedRrtStar`]: RRT* sampling the prolate hyperspheroid of the best
+//!   cost once it has a path (Gammell et al. 2014; [`ProlateHyperspheroid`]).
+//!
+//! RRT* and Informed RRT* have an anytime mode ([`Termination::Anytime`])
+//! that improves the path until the budget ends;
+//! [`RrtStar::solve_anytime`] also returns the record of cost against
+//! iterations and time ([`AnytimeSolution`], [`CostSample`]).
+//!
+//! Every tree planner takes a [`Guidance`] type parameter, the seam between
+//! drawing a sample and adding a node: [`Unguided`] by default, or
+//! [`ApfGuidance`], the paper's attractive bias and repulsive re-selection,
+//! which gives RRT-Connect+APF, RRT*+APF and Informed RRT*+APF. Only
+//! `ApfGuidance`'s implementation asks the world for a
+//! [`PotentialField`](fieldtree_core::PotentialField) (and
+//! [`Clearance`](fieldtree_core::Clearance)), so an unguided planner plans in
+//! a world that has neither. All share RRT's sampler, steering and
+//! nearest-neighbour index ([`NearestIndex`]), so comparisons between them
+//! measure the algorithms.
 //!
 //! Each implements `fieldtree-core`'s [`Planner`] seam: it takes a
 //! [`Problem`] (a world, a start and a goal), an RNG and a [`Budget`], and
-//! returns a [`Solution`] or a [`PlanError`]. Each asks of the world only what
-//! it uses: RRT a state space with point and motion validity, RRT+APF and APF
-//! also a [`PotentialField`](fieldtree_core::PotentialField). States are `[f64; N]`: the same code plans in a 2-D map, a
-//! 3-D workspace or a 6-D joint space. [`metrics`] defines the quality
-//! measures the paper reports.
+//! returns a [`Solution`] or a [`PlanError`]. A returned path starts exactly
+//! at the start, ends exactly at the goal, and every edge of it was checked
+//! by the world's [`MotionValidity`](fieldtree_core::MotionValidity). Every
+//! random draw comes from the RNG passed in, so a seed fixes the result.
+//! States are `[f64; N]`: the same code plans in a 2-D map, a 3-D workspace
+//! or a 6-D joint space. [`metrics`] defines the quality measures the paper
+//! reports.
 //!
 //! # Example
 //! ```

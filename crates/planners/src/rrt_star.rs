@@ -117,8 +117,8 @@ pub struct AnytimeSolution<const N: usize> {
 /// assert!(costs.windows(2).all(|w| w[1] < w[0]), "each record improves");
 /// let length = metrics::path_length(&run.solution.path);
 /// assert!((length - costs.last().unwrap()).abs() < 1e-6);
-/// // The shortest path around the block is about 894 px.
-/// assert!(length < 1000.0, "{length}");
+/// // The shortest path around the block is 2 √(300² + 200²) + 200 ≈ 921.1 px.
+/// assert!(length >= 921.1 && length < 1000.0, "{length}");
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RrtStar<G = Unguided> {
@@ -162,7 +162,8 @@ pub struct RrtStar<G = Unguided> {
 /// let with_field = InformedRrtStar::with_guidance(params, ApfGuidance::table1(100.0)).unwrap();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
 /// let run = plain.solve_anytime(&problem, &mut rng, &Budget::iterations(3000)).unwrap();
-/// assert!(run.record.last().unwrap().cost < 920.0);
+/// let best = run.record.last().unwrap().cost;
+/// assert!(best >= 921.1 && best < 1.05 * 921.1, "{best}");
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
 /// assert!(with_field.solve_anytime(&problem, &mut rng, &Budget::iterations(3000)).is_ok());
 /// ```
