@@ -1,6 +1,6 @@
 //! RRT and RRT+APF with Table 1's parameters over many seeds on the paper's
 //! two maps and the narrow-passage map: success rate, mean path length and
-//! mean iterations (of the solved runs). The numbers in docs/decisions.md
+//! mean iterations and mean minimum clearance (of the solved runs). The numbers in docs/decisions.md
 //! ("RRT+APF through narrow passages") come from this program.
 //!
 //! `cargo run --release -p fieldtree-planners --example rrt_apf_maps [seeds] [max_iter]`
@@ -33,21 +33,23 @@ fn summary<P: Planner<2, World2>>(
     max_iter: usize,
 ) -> String {
     let problem = Problem::new(world, [50.0, 50.0], [950.0, 950.0]);
-    let (mut solved, mut length, mut iterations) = (0usize, 0.0, 0usize);
+    let (mut solved, mut length, mut iterations, mut clearance) = (0usize, 0.0, 0usize, 0.0);
     for seed in 1..=seeds {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         if let Ok(s) = planner.solve(&problem, &mut rng, &Budget::iterations(max_iter)) {
             solved += 1;
             length += metrics::path_length(&s.path);
             iterations += s.stats.iterations;
+            clearance += metrics::min_clearance(&s.path, world);
         }
     }
     let n = solved.max(1) as f64;
     format!(
-        "success {:5.1} %  length {:7.1} px  iterations {:7.1}",
+        "success {:5.1} %  length {:7.1} px  iterations {:7.1}  min clearance {:5.1} px",
         100.0 * solved as f64 / seeds as f64,
         length / n,
-        iterations as f64 / n
+        iterations as f64 / n,
+        clearance / n
     )
 }
 
@@ -108,6 +110,13 @@ fn main() {
             PassageGuard {
                 fallback: Fallback::Discard,
                 move_bound: MoveBound::Clearance,
+            },
+        ),
+        (
+            "bias bound + fallback",
+            PassageGuard {
+                fallback: Fallback::Unpushed,
+                move_bound: MoveBound::BiasOnly,
             },
         ),
         ("both (default)", PassageGuard::default()),

@@ -110,6 +110,9 @@ pub enum MoveBound {
     /// no clearance and is moved as under [`Step`](Self::Step).
     #[default]
     Clearance,
+    /// The bias step bounded by the sample's clearance, a push up to
+    /// `max_push` as under [`Step`](Self::Step).
+    BiasOnly,
 }
 
 /// What re-selection does when every push of a new node has failed.
@@ -283,7 +286,7 @@ where
             }
             let len = vector::norm(&push.force);
             let cap = match self.passage.move_bound {
-                MoveBound::Step => self.max_push,
+                MoveBound::Step | MoveBound::BiasOnly => self.max_push,
                 MoveBound::Clearance => match self.clearance_bound(world, &q_new, &push) {
                     c if c > 0.0 => c.min(self.max_push),
                     _ => self.max_push,
