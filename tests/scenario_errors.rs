@@ -122,13 +122,13 @@ fn a_variant_overriding_a_field_that_does_not_exist() {
             "[variants.override.planners.apf]\nrepulsoin = \"centre\"",
         ),
         &[
-            "variants[0].override.planners.apf.repulsoin",
+            "variants[1].override.planners.apf.repulsoin",
             "no such field",
         ],
     );
     expect(
         &env_a().replace("name = \"paper_literal\"", "name = \"../evil\""),
-        &["variants[0].name", "identifier"],
+        &["variants[1].name", "identifier"],
     );
 }
 

@@ -81,11 +81,16 @@ fn the_same_seeds_give_the_same_report_and_data() {
         );
     }
     let timings = std::fs::read_to_string(a.join("data/timings.csv")).unwrap();
-    assert_eq!(timings.lines().count(), 66, "one timing per run");
+    assert_eq!(
+        timings.lines().count(),
+        5 * (6 + 6 + 6 + 3) + 1,
+        "one timing per run"
+    );
     let csv = std::fs::read_to_string(a.join("data/runs.csv")).unwrap();
-    // 5 quick runs x ((3 base planners + 2 of the paper_literal variant)
-    // x 2 maps + 3 planners in space_two_barriers), plus the header.
-    assert_eq!(csv.lines().count(), 66);
+    // 5 quick runs x subjects, plus the header. Subjects: env_a and env_b 3
+    // base planners + 1 (passage_guard) + 2 (paper_literal) each;
+    // narrow_passage 4 + 1 + 1; space_two_barriers 3.
+    assert_eq!(csv.lines().count(), 5 * (6 + 6 + 6 + 3) + 1);
     for dir in [a, b] {
         let _ = std::fs::remove_dir_all(dir);
     }

@@ -18,7 +18,7 @@
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/env_b.toml");
 //! let scenario = Scenario::load(path).unwrap();
 //! assert_eq!(scenario.base().planners.len(), 3);
-//! assert_eq!(scenario.cases[1].variant.as_deref(), Some("paper_literal"));
+//! assert!(scenario.case(Some("paper_literal")).is_some());
 //! ```
 #![warn(missing_docs)]
 

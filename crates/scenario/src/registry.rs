@@ -4,7 +4,10 @@
 
 use fieldtree_collision::{RepulsionSource, RepulsiveField, World2, World3};
 use fieldtree_core::{Budget, PlanError, Planner, Problem, Solution};
-use fieldtree_planners::{Apf, ApfParams, Rrt, RrtApf, RrtApfParams, RrtParams};
+use fieldtree_planners::{
+    Apf, ApfGuidance, ApfParams, Fallback, InformedRrtStar, MoveBound, PassageGuard, Rrt, RrtApf,
+    RrtApfParams, RrtConnect, RrtConnectParams, RrtParams, RrtStar, RrtStarParams, Termination,
+};
 use fieldtree_sampling::BiasKind;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
@@ -66,7 +69,15 @@ impl BuildContext<'_> {
     /// # Errors
     /// [`FieldIssue::Schema`] with the deserializer's message.
     pub fn parse<T: DeserializeOwned>(&self) -> Result<T, FieldIssue> {
-        toml::Value::Table(self.table.clone())
+        self.parse_part(self.table.clone())
+    }
+
+    /// Part of the planner's table (some of its keys) read as `T`.
+    ///
+    /// # Errors
+    /// [`FieldIssue::Schema`] with the deserializer's message.
+    pub fn parse_part<T: DeserializeOwned>(&self, part: toml::Table) -> Result<T, FieldIssue> {
+        toml::Value::Table(part)
             .try_into()
             .map_err(|e: toml::de::Error| FieldIssue::Schema {
                 table: self.path.to_owned(),
@@ -180,12 +191,18 @@ impl Registry {
         }
     }
 
-    /// The planners fieldtree ships: `rrt`, `apf`, `rrt_apf`.
+    /// The planners fieldtree ships: the paper's `rrt`, `apf` and `rrt_apf`,
+    /// and `rrt_connect`, `rrt_star`, `informed_rrt_star`, each also with the
+    /// paper's field as `<name>_apf`.
     pub fn builtin() -> Self {
         let mut r = Self::empty();
         r.register(Box::new(RrtEntry));
         r.register(Box::new(ApfEntry));
         r.register(Box::new(RrtApfEntry));
+        for kind in [Beyond::Connect, Beyond::Star, Beyond::Informed] {
+            r.register(Box::new(BeyondEntry { kind, field: false }));
+            r.register(Box::new(BeyondEntry { kind, field: true }));
+        }
         r
     }
 
@@ -258,6 +275,70 @@ struct RrtApfSpec {
     max_push: f64,
     /// Pushes allowed per new node.
     reselect_attempts: usize,
+    /// How re-selection is kept from closing narrow passages; absent: the
+    /// planners crate's default, `clearance`.
+    #[serde(default)]
+    passage_guard: Option<GuardSpec>,
+}
+
+/// `passage_guard` (docs/decisions.md, "RRT+APF through narrow passages").
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum GuardSpec {
+    /// Section 2.4 as written: pushes up to `max_push`, a node whose pushes
+    /// all fail is given up.
+    Paper,
+    /// The bias step bounded by the sample's clearance, pushes as the
+    /// paper's, and a node whose pushes fail kept unpushed if free.
+    BiasOnly,
+    /// Bias step and every push bounded by clearance, and the fallback.
+    Clearance,
+}
+
+impl GuardSpec {
+    fn guard(self) -> PassageGuard {
+        match self {
+            Self::Paper => PassageGuard::PAPER,
+            Self::BiasOnly => PassageGuard {
+                fallback: Fallback::Unpushed,
+                move_bound: MoveBound::BiasOnly,
+            },
+            Self::Clearance => PassageGuard {
+                fallback: Fallback::Unpushed,
+                move_bound: MoveBound::Clearance,
+            },
+        }
+    }
+}
+
+impl RrtApfSpec {
+    /// The paper's field as a guidance, lengths in world units, checked.
+    fn guidance(&self, cx: &BuildContext<'_>) -> Result<ApfGuidance, FieldIssue> {
+        let s = cx.shared;
+        let too_close = non_negative(&cx.field("too_close"), self.too_close)? * s.field_unit;
+        let max_push = positive(&cx.field("max_push"), self.max_push)? * s.field_unit;
+        if self.reselect_attempts > MAX_RESELECT_ATTEMPTS {
+            return Err(FieldIssue::value(
+                cx.field("reselect_attempts"),
+                self.reselect_attempts,
+                format!(
+                    "at most {MAX_RESELECT_ATTEMPTS}: every attempt is a repulsion and a \
+                     collision query inside one iteration"
+                ),
+            ));
+        }
+        Ok(ApfGuidance {
+            bias: self.bias,
+            k_att: s.k_att,
+            repulsion: s.field(self.repulsion),
+            too_close,
+            max_push,
+            reselect_attempts: self.reselect_attempts,
+            passage: self
+                .passage_guard
+                .map_or_else(PassageGuard::default, GuardSpec::guard),
+        })
+    }
 }
 
 impl PlannerEntry for RrtApfEntry {
@@ -271,32 +352,169 @@ impl PlannerEntry for RrtApfEntry {
 
     fn build(&self, cx: &BuildContext<'_>) -> Result<Box<dyn ScenarioPlanner>, FieldIssue> {
         let spec: RrtApfSpec = cx.parse()?;
+        let g = spec.guidance(cx)?;
         let s = cx.shared;
-        let too_close = non_negative(&cx.field("too_close"), spec.too_close)? * s.field_unit;
-        let max_push = positive(&cx.field("max_push"), spec.max_push)? * s.field_unit;
-        if spec.reselect_attempts > MAX_RESELECT_ATTEMPTS {
-            return Err(FieldIssue::value(
-                cx.field("reselect_attempts"),
-                spec.reselect_attempts,
-                format!(
-                    "at most {MAX_RESELECT_ATTEMPTS}: every attempt is a repulsion and a \
-                     collision query inside one iteration"
-                ),
-            ));
-        }
         let planner = RrtApf::new(RrtApfParams {
             step: s.step,
             goal_sample_rate: s.goal_sample_rate,
             goal_region: s.goal_region,
-            bias: spec.bias,
-            k_att: s.k_att,
-            repulsion: s.field(spec.repulsion),
-            too_close,
-            max_push,
-            reselect_attempts: spec.reselect_attempts,
+            bias: g.bias,
+            k_att: g.k_att,
+            repulsion: g.repulsion,
+            too_close: g.too_close,
+            max_push: g.max_push,
+            reselect_attempts: g.reselect_attempts,
         })
-        .map_err(internal)?;
+        .map_err(internal)?
+        .with_passage_guard(g.passage);
         Ok(Box::new(PointWorlds(planner)))
+    }
+}
+
+/// The tree planners beyond the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Beyond {
+    Connect,
+    Star,
+    Informed,
+}
+
+/// `rrt_connect`, `rrt_star`, `informed_rrt_star`, and with `field` the same
+/// with the paper's bias and re-selection (`<name>_apf`, whose table holds
+/// `[planners.rrt_apf]`'s fields).
+struct BeyondEntry {
+    kind: Beyond,
+    field: bool,
+}
+
+/// `[planners.rrt_connect]` (and `_apf`, with the field's keys too).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConnectSpec {
+    /// Probability of sampling the other tree's root; absent: Table 1's.
+    #[serde(default)]
+    goal_sample_rate: Option<f64>,
+}
+
+/// `[planners.rrt_star]` and `[planners.informed_rrt_star]` (and `_apf`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StarSpec {
+    /// `γ / γ*` of the rewiring radius, at least 1 (docs/decisions.md).
+    rewire_factor: f64,
+    /// `first_solution` or `anytime` (improve until MAX_ITER).
+    termination: TerminationSpec,
+}
+
+/// The keys of `[planners.rrt_apf]`, which a `<name>_apf` table also holds.
+const FIELD_KEYS: [&str; 6] = [
+    "bias",
+    "repulsion",
+    "too_close",
+    "max_push",
+    "reselect_attempts",
+    "passage_guard",
+];
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum TerminationSpec {
+    FirstSolution,
+    Anytime,
+}
+
+impl PlannerEntry for BeyondEntry {
+    fn name(&self) -> &str {
+        match (self.kind, self.field) {
+            (Beyond::Connect, false) => "rrt_connect",
+            (Beyond::Connect, true) => "rrt_connect_apf",
+            (Beyond::Star, false) => "rrt_star",
+            (Beyond::Star, true) => "rrt_star_apf",
+            (Beyond::Informed, false) => "informed_rrt_star",
+            (Beyond::Informed, true) => "informed_rrt_star_apf",
+        }
+    }
+
+    fn label(&self) -> &str {
+        match (self.kind, self.field) {
+            (Beyond::Connect, false) => "RRT-Connect",
+            (Beyond::Connect, true) => "RRT-Connect+APF",
+            (Beyond::Star, false) => "RRT*",
+            (Beyond::Star, true) => "RRT*+APF",
+            (Beyond::Informed, false) => "Informed RRT*",
+            (Beyond::Informed, true) => "Informed RRT*+APF",
+        }
+    }
+
+    fn build(&self, cx: &BuildContext<'_>) -> Result<Box<dyn ScenarioPlanner>, FieldIssue> {
+        let s = cx.shared;
+        // A `_apf` entry's table holds the field's keys beside its own; the
+        // plain entry reads its whole table, so a field key there is unknown.
+        let (own, guidance) = if self.field {
+            let (field, own): (toml::Table, toml::Table) = cx
+                .table
+                .clone()
+                .into_iter()
+                .partition(|(k, _)| FIELD_KEYS.contains(&k.as_str()));
+            let spec: RrtApfSpec = cx.parse_part(field)?;
+            (own, Some(spec.guidance(cx)?))
+        } else {
+            (cx.table.clone(), None)
+        };
+        match self.kind {
+            Beyond::Connect => {
+                let spec: ConnectSpec = cx.parse_part(own)?;
+                let goal_sample_rate = match spec.goal_sample_rate {
+                    Some(r) => crate::error::probability(&cx.field("goal_sample_rate"), r)?,
+                    None => s.goal_sample_rate,
+                };
+                let params = RrtConnectParams {
+                    step: s.step,
+                    goal_sample_rate,
+                };
+                Ok(match guidance {
+                    None => Box::new(PointWorlds(RrtConnect::new(params).map_err(internal)?)),
+                    Some(g) => Box::new(PointWorlds(
+                        RrtConnect::with_guidance(params, g).map_err(internal)?,
+                    )),
+                })
+            }
+            Beyond::Star | Beyond::Informed => {
+                let spec: StarSpec = cx.parse_part(own)?;
+                if !(spec.rewire_factor.is_finite() && spec.rewire_factor >= 1.0) {
+                    return Err(FieldIssue::value(
+                        cx.field("rewire_factor"),
+                        spec.rewire_factor,
+                        "must be a finite number of at least 1 (below it the radius loses \
+                         Karaman and Frazzoli's guarantee)",
+                    ));
+                }
+                let params = RrtStarParams {
+                    step: s.step,
+                    goal_sample_rate: s.goal_sample_rate,
+                    goal_region: s.goal_region,
+                    rewire_factor: spec.rewire_factor,
+                    termination: match spec.termination {
+                        TerminationSpec::FirstSolution => Termination::FirstSolution,
+                        TerminationSpec::Anytime => Termination::Anytime,
+                    },
+                };
+                Ok(match (self.kind, guidance) {
+                    (Beyond::Star, None) => {
+                        Box::new(PointWorlds(RrtStar::new(params).map_err(internal)?))
+                    }
+                    (Beyond::Star, Some(g)) => Box::new(PointWorlds(
+                        RrtStar::with_guidance(params, g).map_err(internal)?,
+                    )),
+                    (_, None) => {
+                        Box::new(PointWorlds(InformedRrtStar::new(params).map_err(internal)?))
+                    }
+                    (_, Some(g)) => Box::new(PointWorlds(
+                        InformedRrtStar::with_guidance(params, g).map_err(internal)?,
+                    )),
+                })
+            }
+        }
     }
 }
 
