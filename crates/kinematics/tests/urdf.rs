@@ -36,6 +36,8 @@ fn c5_urdf_and_dh_model_agree_on_every_frame() {
 
 #[test]
 fn c5_urdf_has_collision_geometry_on_every_link() {
+    // Capsules fitted to JAKA's meshes, written as a cylinder between two
+    // spheres (robots/jaka_c5.md); radii 17 mm (base cable boss) to 88 mm.
     let chain = jaka_c5::urdf_chain().unwrap();
     for link in chain.links() {
         assert!(
@@ -45,20 +47,25 @@ fn c5_urdf_has_collision_geometry_on_every_link() {
         );
         for shape in &link.collision {
             let radius = match shape.geometry {
-                CollisionGeometry::Capsule { radius, .. }
+                CollisionGeometry::Sphere { radius }
                 | CollisionGeometry::Cylinder { radius, .. } => radius,
                 ref other => panic!("unexpected shape {other:?} on {}", link.name),
             };
             assert!(
-                (0.03..=0.08).contains(&radius),
+                (0.015..=0.09).contains(&radius),
                 "radius {radius} on {}",
                 link.name
             );
         }
     }
-    // The upper-arm capsule spans exactly joint 2 to joint 3.
-    match chain.links()[2].collision[0].geometry {
-        CollisionGeometry::Capsule { length, .. } => assert_eq!(length, jaka_c5::A2),
+    // The upper-arm tube runs 0.073 m to 0.357 m along x, 0.144 m below the skeleton.
+    match chain.links()[2].collision[3].geometry {
+        CollisionGeometry::Cylinder { length, radius } => {
+            assert!(
+                (length - 0.284).abs() < 1e-12 && radius == 0.061,
+                "{length} {radius}"
+            )
+        }
         ref other => panic!("{other:?}"),
     }
 }
