@@ -1,0 +1,860 @@
+//! The joint-space checker: the core seams for a robot among obstacles.
+
+use std::cell::RefCell;
+
+use fieldtree_collision::WorldSpec3;
+use fieldtree_core::{
+    Bounds, Clearance, MotionCheck, MotionValidity, PointValidity, PotentialField, Repulsion,
+    RepulsionSource, RepulsiveField, StateSpace,
+};
+use fieldtree_kinematics::ChainFrames;
+use nalgebra::{Isometry3, Point3};
+use parry3d_f64::query::{self, ClosestPoints};
+
+use crate::c5::C5Fast;
+use crate::error::{ArmError, Diagnosis};
+use crate::geometry::{self, V3};
+use crate::model::RobotModel;
+use crate::obstacles::{Obstacles, Solid, pose_of, robot_solid};
+
+/// Most shapes a checker holds (its buffers are fixed-size, so no query allocates).
+pub const MAX_SHAPES: usize = 32;
+/// Most checked shape pairs.
+pub const MAX_PAIRS: usize = 256;
+/// How many configurations the batched form checks at once.
+pub const LANES: usize = 4;
+
+/// What the certified motion check proves; see docs/arm.md for the proof.
+pub const CERTIFICATE: &str = "swept-motion bound: along a straight joint motion every point of a shape moves at most \
+sum_j |dq_j| * R_j (R_j its farthest distance from joint j's axis, over all configurations; relative to the \
+other shape for self pairs), and the motion is split until each piece lies within clearance / bound of a \
+checked configuration, for every shape-obstacle and checked shape pair";
+
+/// One checked pair of shapes (`a` nearer the base).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ShapePair {
+    pub a: usize,
+    pub b: usize,
+    /// The first joint that moves `b` relative to `a`.
+    pub from_joint: usize,
+}
+
+/// Which implementation answers the hot queries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CheckPath {
+    /// Chain forward kinematics and parry distance queries: any URDF robot.
+    Generic,
+    /// The C5's fused FK and capsule kernels (only when the model fits).
+    Fast,
+}
+
+/// Distances at one configuration, metres, from
+/// [`JointSpaceChecker::distances`]: per shape, the nearest obstacle
+/// (negative or 0 in contact; `+∞` for base shapes, which never move, and
+/// with no obstacles); per checked shape pair, the distance, exact below
+/// 0.05 m and a lower bound above.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Distances {
+    pub(crate) obstacle: [f64; MAX_SHAPES],
+    pub(crate) nearest: [u32; MAX_SHAPES],
+    pub(crate) pair: [f64; MAX_PAIRS],
+}
+
+impl Default for Distances {
+    fn default() -> Self {
+        Self {
+            obstacle: [f64::INFINITY; MAX_SHAPES],
+            nearest: [0; MAX_SHAPES],
+            pair: [f64::INFINITY; MAX_PAIRS],
+        }
+    }
+}
+
+impl Distances {
+    /// Distance from shape `s` to its nearest obstacle.
+    pub fn shape_obstacle(&self, s: usize) -> f64 {
+        self.obstacle[s]
+    }
+
+    /// Index of shape `s`'s nearest obstacle.
+    pub fn nearest_obstacle(&self, s: usize) -> usize {
+        self.nearest[s] as usize
+    }
+
+    /// Distance of checked shape pair `p` (the order of
+    /// [`JointSpaceChecker::shape_pairs`]).
+    pub fn pair(&self, p: usize) -> f64 {
+        self.pair[p]
+    }
+}
+
+/// The nearest obstacle to the robot, from [`JointSpaceChecker::nearest_obstacle`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct NearestContact {
+    /// The link.
+    pub link: String,
+    /// The obstacle's name.
+    pub obstacle: String,
+    /// Distance, metres (0 in contact).
+    pub distance: f64,
+}
+
+thread_local! {
+    static FRAMES: RefCell<Option<ChainFrames>> = const { RefCell::new(None) };
+}
+
+/// A robot model in a world of boxes and convex hulls, as the core seams
+/// see it: the state space is the joint space within the position limits;
+/// a state is valid when it is within the limits, no link touches an
+/// obstacle and no checked pair of links touch.
+///
+/// Built once ([`JointSpaceChecker::new`]); queries allocate nothing. For
+/// the JAKA C5 ([`JointSpaceChecker::jaka_c5`]) the hot queries take the
+/// fast path ([`CheckPath::Fast`]); every robot has the generic path.
+#[derive(Debug, Clone)]
+pub struct JointSpaceChecker<const N: usize> {
+    model: RobotModel,
+    bounds: Bounds<N>,
+    obstacles: Obstacles,
+    solids: Vec<(Solid, Isometry3<f64>)>,
+    moving: Vec<usize>,
+    rates: Vec<[f64; N]>,
+    pairs: Vec<ShapePair>,
+    base_clearance: (f64, usize, usize),
+    fast: Option<C5Fast>,
+    path: CheckPath,
+}
+
+impl JointSpaceChecker<6> {
+    /// The JAKA C5 of `robots/` among the obstacles of `world`.
+    ///
+    /// # Errors
+    /// As [`JointSpaceChecker::new`].
+    pub fn jaka_c5(world: &WorldSpec3) -> Result<Self, ArmError> {
+        Self::new(RobotModel::jaka_c5()?, world)
+    }
+}
+
+impl<const N: usize> JointSpaceChecker<N> {
+    /// A checker for `model` among the obstacles of `world`.
+    ///
+    /// # Errors
+    /// [`ArmError::World`] for a bad spec, [`ArmError::JointCount`] when the
+    /// chain does not have `N` joints, [`ArmError::UnboundedJoint`],
+    /// [`ArmError::UnsupportedJoint`] (prismatic), [`ArmError::TooLarge`],
+    /// and [`ArmError::ObstacleOverlapsBase`] when an obstacle touches a
+    /// shape of a link fixed to the base.
+    pub fn new(model: RobotModel, world: &WorldSpec3) -> Result<Self, ArmError> {
+        let chain = model.chain();
+        if chain.dof() != N {
+            return Err(ArmError::JointCount {
+                dof: chain.dof(),
+                expected: N,
+            });
+        }
+        if let Some(j) = model.revolute_only() {
+            return Err(ArmError::UnsupportedJoint {
+                joint: chain.joints()[j].name.clone(),
+                kind: "prismatic",
+            });
+        }
+        let limits = model.limits().joints();
+        for (joint, limit) in chain.joints().iter().zip(limits) {
+            for (bound, value) in [("lower", limit.lower), ("upper", limit.upper)] {
+                if !value.is_finite() {
+                    return Err(ArmError::UnboundedJoint {
+                        joint: joint.name.clone(),
+                        bound,
+                        value,
+                    });
+                }
+            }
+        }
+        let bounds = Bounds::new(
+            std::array::from_fn(|i| limits[i].lower),
+            std::array::from_fn(|i| limits[i].upper),
+        );
+        let shapes = model.shapes();
+        if shapes.len() > MAX_SHAPES {
+            return Err(ArmError::TooLarge {
+                what: "collision shapes",
+                value: shapes.len(),
+                max: MAX_SHAPES,
+            });
+        }
+        let obstacles = Obstacles::from_spec(world)?;
+        let solids: Vec<_> = shapes.iter().map(|s| robot_solid(&s.kind)).collect();
+
+        // Motion-bound radii R_{j,s} (docs/arm.md).
+        let joints = chain.joints();
+        let rates = shapes
+            .iter()
+            .map(|shape| {
+                let mut r = [0.0; N];
+                let Some(k) = shape.carrier else {
+                    return r;
+                };
+                let (points, radius) = shape.support();
+                let axis = joints[k].axis.into_inner();
+                let axis = [axis.x, axis.y, axis.z];
+                let to_axis = points
+                    .iter()
+                    .map(|p| {
+                        let along = geometry::dot(p, &axis);
+                        geometry::norm(&geometry::sub(
+                            p,
+                            &[along * axis[0], along * axis[1], along * axis[2]],
+                        ))
+                    })
+                    .fold(0.0, f64::max);
+                let to_origin = points.iter().map(geometry::norm).fold(0.0, f64::max);
+                r[k] = to_axis + radius;
+                let mut chain_length = 0.0;
+                for j in (0..k).rev() {
+                    chain_length += joints[j + 1].origin.translation.vector.norm();
+                    r[j] = chain_length + to_origin + radius;
+                }
+                r
+            })
+            .collect();
+
+        let mut pairs = Vec::new();
+        for &(la, lb) in model.checked_pairs() {
+            for (sa, a) in shapes.iter().enumerate().filter(|(_, s)| s.link == la) {
+                for (sb, b) in shapes.iter().enumerate().filter(|(_, s)| s.link == lb) {
+                    let (sa, sb, a, b) = if a.carrier <= b.carrier {
+                        (sa, sb, a, b)
+                    } else {
+                        (sb, sa, b, a)
+                    };
+                    let _ = b;
+                    pairs.push(ShapePair {
+                        a: sa,
+                        b: sb,
+                        from_joint: a.carrier.map_or(0, |k| k + 1),
+                    });
+                }
+            }
+        }
+        if pairs.len() > MAX_PAIRS {
+            return Err(ArmError::TooLarge {
+                what: "checked shape pairs",
+                value: pairs.len(),
+                max: MAX_PAIRS,
+            });
+        }
+
+        // The base never moves: its distance to every obstacle is a constant.
+        let mut base_clearance = (f64::INFINITY, 0, 0);
+        for (s, shape) in shapes.iter().enumerate() {
+            if shape.carrier.is_some() {
+                continue;
+            }
+            for (o, (solid, pose)) in obstacles.solids.iter().enumerate() {
+                let (robot, local) = &solids[s];
+                let d = query::distance(&pose_of(local), robot.shape(), pose, solid.shape())
+                    .map_or(0.0, |d| d.distance);
+                if d <= 0.0 {
+                    return Err(ArmError::ObstacleOverlapsBase {
+                        obstacle: obstacles.names[o].clone(),
+                        link: model.link_name(shape.link).to_string(),
+                        shape: shapes[..s].iter().filter(|x| x.link == shape.link).count(),
+                        distance: d,
+                    });
+                }
+                if d < base_clearance.0 {
+                    base_clearance = (d, s, o);
+                }
+            }
+        }
+        let moving = (0..shapes.len())
+            .filter(|&s| shapes[s].carrier.is_some())
+            .collect();
+        let fast = if N == 6 {
+            C5Fast::new(chain, shapes, &pairs)
+        } else {
+            None
+        };
+        let path = if fast.is_some() {
+            CheckPath::Fast
+        } else {
+            CheckPath::Generic
+        };
+        Ok(Self {
+            model,
+            bounds,
+            obstacles,
+            solids,
+            moving,
+            rates,
+            pairs,
+            base_clearance,
+            fast,
+            path,
+        })
+    }
+
+    /// The same checker answering through `path`; asking for
+    /// [`CheckPath::Fast`] on a model without a fast path keeps the generic one.
+    pub fn with_path(mut self, path: CheckPath) -> Self {
+        self.path = if self.fast.is_some() {
+            path
+        } else {
+            CheckPath::Generic
+        };
+        self
+    }
+
+    /// Which path answers the hot queries.
+    pub fn path(&self) -> CheckPath {
+        self.path
+    }
+
+    /// Whether the model has the C5 fast path.
+    pub fn has_fast_path(&self) -> bool {
+        self.fast.is_some()
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &RobotModel {
+        &self.model
+    }
+
+    /// The obstacles' names, in the world spec's order.
+    pub fn obstacle_names(&self) -> &[String] {
+        &self.obstacles.names
+    }
+
+    /// The checked shape pairs as `(shape, shape)` indices into
+    /// [`RobotModel::shapes`], in the order of [`Distances::pair`].
+    pub fn shape_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.pairs.iter().map(|p| (p.a, p.b))
+    }
+
+    fn with_frames<T>(&self, q: &[f64; N], f: impl FnOnce(&ChainFrames) -> T) -> T {
+        FRAMES.with(|cell| {
+            let mut slot = cell.borrow_mut();
+            let frames = slot.get_or_insert_with(|| self.model.chain().new_frames());
+            // Callers pass finite configurations of the chain's length, which
+            // FK accepts; on anything else the frames keep their last values
+            // and the callers have already answered (non-finite → invalid).
+            let _ = self.model.chain().forward_kinematics(q, frames);
+            f(frames)
+        })
+    }
+
+    fn carrier_pose(frames: &ChainFrames, carrier: Option<usize>) -> Isometry3<f64> {
+        carrier.map_or(Isometry3::identity(), |k| frames.joints()[k])
+    }
+
+    /// Distances at `q` through the generic path (chain FK and parry).
+    pub fn distances_generic(&self, q: &[f64; N], out: &mut Distances) {
+        if !q.iter().all(|v| v.is_finite()) {
+            out.obstacle = [f64::NAN; MAX_SHAPES];
+            out.pair = [f64::NAN; MAX_PAIRS];
+            return;
+        }
+        self.with_frames(q, |frames| {
+            let shapes = self.model.shapes();
+            let mut poses = [parry3d_f64::math::Pose::IDENTITY; MAX_SHAPES];
+            for (s, shape) in shapes.iter().enumerate() {
+                poses[s] = pose_of(&(Self::carrier_pose(frames, shape.carrier) * self.solids[s].1));
+            }
+            for &s in &self.moving {
+                let mut best = f64::INFINITY;
+                let mut nearest = 0;
+                for (o, (solid, pose)) in self.obstacles.solids.iter().enumerate() {
+                    let d =
+                        query::distance(&poses[s], self.solids[s].0.shape(), pose, solid.shape())
+                            .map_or(0.0, |d| d.distance);
+                    if d < best {
+                        best = d;
+                        nearest = o;
+                    }
+                }
+                out.obstacle[s] = best;
+                out.nearest[s] = nearest as u32;
+            }
+            for (p, pair) in self.pairs.iter().enumerate() {
+                out.pair[p] = query::distance(
+                    &poses[pair.a],
+                    self.solids[pair.a].0.shape(),
+                    &poses[pair.b],
+                    self.solids[pair.b].0.shape(),
+                )
+                .map_or(0.0, |d| d.distance);
+            }
+        });
+    }
+
+    fn as6(q: &[f64; N]) -> [f64; 6] {
+        std::array::from_fn(|i| if i < N { q[i] } else { 0.0 })
+    }
+
+    /// Distances at `q` through the fast path, or `None` without one.
+    pub fn distances_fast(&self, q: &[f64; N], out: &mut Distances) -> Option<()> {
+        let fast = self.fast.as_ref()?;
+        let ends = fast.ends::<1>(&[Self::as6(q)]);
+        fast.lane_distances(&ends, 0, &self.obstacles, &self.pairs, out);
+        Some(())
+    }
+
+    /// Distances at `q` through the checker's path.
+    pub fn distances(&self, q: &[f64; N], out: &mut Distances) {
+        match (&self.fast, self.path) {
+            (Some(_), CheckPath::Fast) if q.iter().all(|v| v.is_finite()) => {
+                let _ = self.distances_fast(q, out);
+            }
+            _ => self.distances_generic(q, out),
+        }
+    }
+
+    fn free(&self, d: &Distances) -> bool {
+        self.moving.iter().all(|&s| d.obstacle[s] > 0.0)
+            && d.pair[..self.pairs.len()].iter().all(|&x| x > 0.0)
+    }
+
+    /// [`PointValidity::point_valid`] through the generic path.
+    pub fn point_valid_generic(&self, q: &[f64; N]) -> bool {
+        if !self.bounds.contains(q) {
+            return false;
+        }
+        let mut d = Distances::default();
+        self.distances_generic(q, &mut d);
+        self.free(&d)
+    }
+
+    /// [`PointValidity::point_valid`] through the fast path (`None` without one).
+    pub fn point_valid_fast(&self, q: &[f64; N]) -> Option<bool> {
+        let fast = self.fast.as_ref()?;
+        if !self.bounds.contains(q) {
+            return Some(false);
+        }
+        let ends = fast.ends::<1>(&[Self::as6(q)]);
+        Some(fast.lane_valid(&ends, 0, &self.obstacles))
+    }
+
+    /// Point validity of [`LANES`] configurations at once: the fast path
+    /// computes their FK and capsule end points in structure-of-arrays lanes.
+    pub fn point_valid_batch(&self, qs: &[[f64; N]; LANES]) -> [bool; LANES] {
+        let inside: [bool; LANES] = std::array::from_fn(|l| self.bounds.contains(&qs[l]));
+        match (&self.fast, self.path) {
+            (Some(fast), CheckPath::Fast) => {
+                let q6: [[f64; 6]; LANES] = std::array::from_fn(|l| Self::as6(&qs[l]));
+                let ends = fast.ends::<LANES>(&q6);
+                std::array::from_fn(|l| inside[l] && fast.lane_valid(&ends, l, &self.obstacles))
+            }
+            _ => std::array::from_fn(|l| inside[l] && self.point_valid_generic(&qs[l])),
+        }
+    }
+
+    /// Distances of [`LANES`] configurations through the checker's path.
+    fn distances_batch(&self, qs: &[[f64; N]; LANES], out: &mut [Distances; LANES]) {
+        match (&self.fast, self.path) {
+            (Some(fast), CheckPath::Fast) if qs.iter().flatten().all(|v| v.is_finite()) => {
+                let q6: [[f64; 6]; LANES] = std::array::from_fn(|l| Self::as6(&qs[l]));
+                let ends = fast.ends::<LANES>(&q6);
+                for (l, o) in out.iter_mut().enumerate() {
+                    fast.lane_distances(&ends, l, &self.obstacles, &self.pairs, o);
+                }
+            }
+            _ => {
+                for (q, o) in qs.iter().zip(out.iter_mut()) {
+                    self.distances_generic(q, o);
+                }
+            }
+        }
+    }
+
+    /// Per-shape and per-pair motion rates (metres per unit of the motion
+    /// parameter) of the motion `a → b`.
+    fn motion_rates(&self, a: &[f64; N], b: &[f64; N]) -> ([f64; MAX_SHAPES], [f64; MAX_PAIRS]) {
+        let delta: [f64; N] = std::array::from_fn(|i| (b[i] - a[i]).abs());
+        let mut shape = [0.0; MAX_SHAPES];
+        for &s in &self.moving {
+            shape[s] = (0..N).map(|j| self.rates[s][j] * delta[j]).sum();
+        }
+        let mut pair = [0.0; MAX_PAIRS];
+        for (p, sp) in self.pairs.iter().enumerate() {
+            pair[p] = (sp.from_joint..N)
+                .map(|j| self.rates[sp.b][j] * delta[j])
+                .sum();
+        }
+        (shape, pair)
+    }
+
+    /// The half-width (in motion parameter) of the piece around a checked
+    /// configuration that its distances certify free; `≤ 0` in contact.
+    fn safe_radius(
+        &self,
+        d: &Distances,
+        shape: &[f64; MAX_SHAPES],
+        pair: &[f64; MAX_PAIRS],
+    ) -> f64 {
+        let mut h = f64::INFINITY;
+        for &s in &self.moving {
+            let x = d.obstacle[s];
+            if !(x > 0.0) {
+                return -1.0;
+            }
+            if shape[s] > 0.0 {
+                h = h.min(x / shape[s]);
+            }
+        }
+        for p in 0..self.pairs.len() {
+            let x = d.pair[p];
+            if !(x > 0.0) {
+                return -1.0;
+            }
+            if pair[p] > 0.0 {
+                h = h.min(x / pair[p]);
+            }
+        }
+        h
+    }
+
+    /// The certified motion check; see [`CERTIFICATE`] and docs/arm.md.
+    fn certified_motion(&self, a: &[f64; N], b: &[f64; N]) -> bool {
+        if !(self.bounds.contains(a) && self.bounds.contains(b)) {
+            return false;
+        }
+        let (shape_rate, pair_rate) = self.motion_rates(a, b);
+        let at = |t: f64| -> [f64; N] { std::array::from_fn(|i| a[i] + t * (b[i] - a[i])) };
+        let mut d = [Distances::default(); LANES];
+        let mut radius = |ts: &[f64; LANES], out: &mut [f64; LANES]| {
+            let qs: [[f64; N]; LANES] = std::array::from_fn(|l| at(ts[l]));
+            self.distances_batch(&qs, &mut d);
+            for l in 0..LANES {
+                out[l] = self.safe_radius(&d[l], &shape_rate, &pair_rate);
+            }
+        };
+        // First batch: the two ends and two interior points.
+        let ts = [0.0, 1.0, 1.0 / 3.0, 2.0 / 3.0];
+        let mut h = [0.0; LANES];
+        radius(&ts, &mut h);
+        if h.iter().any(|&x| !(x > 0.0)) {
+            return false;
+        }
+        // Uncovered pieces (t0, h0, t1, h1), depth first.
+        const CAPACITY: usize = 256;
+        let mut stack = [(0.0, 0.0, 0.0, 0.0); CAPACITY];
+        let mut len = 0;
+        let sorted = [(0.0, h[0]), (ts[2], h[2]), (ts[3], h[3]), (1.0, h[1])];
+        for w in sorted.windows(2) {
+            let ((t0, h0), (t1, h1)) = (w[0], w[1]);
+            if h0 + h1 <= t1 - t0 {
+                stack[len] = (t0, h0, t1, h1);
+                len += 1;
+            }
+        }
+        let mut evaluations = LANES;
+        while len > 0 {
+            let take = len.min(LANES);
+            let mut pieces = [(0.0, 0.0, 0.0, 0.0); LANES];
+            pieces[..take].copy_from_slice(&stack[len - take..len]);
+            len -= take;
+            let mut mids = [0.0; LANES];
+            for l in 0..LANES {
+                // Idle lanes repeat the first midpoint.
+                let (t0, _, t1, _) = pieces[l.min(take - 1)];
+                mids[l] = 0.5 * (t0 + t1);
+            }
+            let mut hm = [0.0; LANES];
+            radius(&mids, &mut hm);
+            evaluations += LANES;
+            for l in 0..take {
+                let (t0, h0, t1, h1) = pieces[l];
+                let (m, h) = (mids[l], hm[l]);
+                if !(h > 0.0) || t1 - t0 < 1e-12 || evaluations > 200_000 {
+                    return false;
+                }
+                for piece in [(t0, h0, m, h), (m, h, t1, h1)] {
+                    if piece.1 + piece.3 <= piece.2 - piece.0 {
+                        if len == CAPACITY {
+                            return false;
+                        }
+                        stack[len] = piece;
+                        len += 1;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// The nearest obstacle to any link at `q`, with the link's and the
+    /// obstacle's names; `None` without obstacles.
+    pub fn nearest_obstacle(&self, q: &[f64; N]) -> Option<NearestContact> {
+        if self.obstacles.len() == 0 {
+            return None;
+        }
+        let mut d = Distances::default();
+        self.distances(q, &mut d);
+        let (mut best, mut shape, mut obstacle) = self.base_clearance;
+        for &s in &self.moving {
+            if d.obstacle[s] < best {
+                best = d.obstacle[s];
+                shape = s;
+                obstacle = d.nearest[s] as usize;
+            }
+        }
+        Some(NearestContact {
+            link: self
+                .model
+                .link_name(self.model.shapes()[shape].link)
+                .to_string(),
+            obstacle: self.obstacles.names[obstacle].clone(),
+            distance: best.max(0.0),
+        })
+    }
+
+    /// The first problem with `q`, in this order: a non-finite value, a
+    /// joint outside its limits, a link touching an obstacle, two checked
+    /// links touching; `None` when `q` is valid. Uses the generic path.
+    pub fn diagnose(&self, q: &[f64; N]) -> Option<Diagnosis> {
+        let joints = self.model.chain().joints();
+        for i in 0..N {
+            let joint = joints[i].name.clone();
+            let value = q[i];
+            if !value.is_finite() {
+                return Some(Diagnosis::NotFinite { joint, value });
+            }
+            for (bound, limit, outside) in [
+                ("lower", self.bounds.lower[i], value < self.bounds.lower[i]),
+                ("upper", self.bounds.upper[i], value > self.bounds.upper[i]),
+            ] {
+                if outside {
+                    return Some(Diagnosis::OutsideLimits {
+                        joint,
+                        value,
+                        bound,
+                        limit,
+                    });
+                }
+            }
+        }
+        let mut d = Distances::default();
+        self.distances_generic(q, &mut d);
+        let shapes = self.model.shapes();
+        let link = |s: usize| self.model.link_name(shapes[s].link).to_string();
+        if let Some(&s) = self
+            .moving
+            .iter()
+            .filter(|&&s| d.obstacle[s] <= 0.0)
+            .min_by(|&&x, &&y| d.obstacle[x].total_cmp(&d.obstacle[y]))
+        {
+            return Some(Diagnosis::ObstacleContact {
+                link: link(s),
+                obstacle: self.obstacles.names[d.nearest[s] as usize].clone(),
+                distance: d.obstacle[s],
+            });
+        }
+        for (p, pair) in self.pairs.iter().enumerate() {
+            if d.pair[p] <= 0.0 {
+                return Some(Diagnosis::SelfContact {
+                    link_a: link(pair.a),
+                    link_b: link(pair.b),
+                    distance: d.pair[p],
+                });
+            }
+        }
+        None
+    }
+
+    /// `Ok` when `q` is valid, else [`ArmError::InvalidConfiguration`] with
+    /// `role` (for example `"start"`) and the [`Diagnosis`].
+    ///
+    /// # Errors
+    /// As described.
+    pub fn check_configuration(&self, role: &str, q: &[f64; N]) -> Result<(), ArmError> {
+        match self.diagnose(q) {
+            None => Ok(()),
+            Some(problem) => Err(ArmError::InvalidConfiguration {
+                role: role.to_string(),
+                q: q.to_vec(),
+                problem,
+            }),
+        }
+    }
+}
+
+impl<const N: usize> StateSpace<N> for JointSpaceChecker<N> {
+    /// The joint position limits.
+    fn bounds(&self) -> &Bounds<N> {
+        &self.bounds
+    }
+}
+
+impl<const N: usize> PointValidity<N> for JointSpaceChecker<N> {
+    /// Within the limits, no link touching an obstacle, no checked pair of
+    /// links touching.
+    #[inline]
+    fn point_valid(&self, q: &[f64; N]) -> bool {
+        match self.path {
+            CheckPath::Fast if q.iter().all(|v| v.is_finite()) => {
+                self.point_valid_fast(q).unwrap_or(false)
+            }
+            _ => self.point_valid_generic(q),
+        }
+    }
+}
+
+impl<const N: usize> MotionValidity<N> for JointSpaceChecker<N> {
+    /// Certified conservative: a motion reported free is free.
+    fn motion_valid(&self, a: &[f64; N], b: &[f64; N]) -> bool {
+        self.certified_motion(a, b)
+    }
+
+    fn motion_check(&self) -> MotionCheck {
+        MotionCheck::Certified { how: CERTIFICATE }
+    }
+}
+
+impl<const N: usize> Clearance<N> for JointSpaceChecker<N> {
+    /// Distance, metres, from the robot (every link, the base included) to
+    /// the nearest obstacle; 0 in contact. Self-contact is not clearance.
+    fn clearance(&self, q: &[f64; N]) -> f64 {
+        let mut d = Distances::default();
+        self.distances(q, &mut d);
+        self.moving
+            .iter()
+            .map(|&s| d.obstacle[s])
+            .fold(self.base_clearance.0, f64::min)
+            .max(0.0)
+    }
+
+    /// A certified lower bound, within 10 %, on the smallest clearance along
+    /// the motion: configurations are taken so close that the swept-motion
+    /// bound between them is at most a tenth of the clearance there.
+    fn motion_clearance(&self, a: &[f64; N], b: &[f64; N]) -> f64 {
+        let (rate, _) = self.motion_rates(a, b);
+        let mut d = Distances::default();
+        let mut best = self.base_clearance.0;
+        let mut t = 0.0;
+        for _ in 0..1_000_000 {
+            let q: [f64; N] = std::array::from_fn(|i| a[i] + t * (b[i] - a[i]));
+            self.distances(&q, &mut d);
+            let mut h = f64::INFINITY;
+            for &s in &self.moving {
+                let x = d.obstacle[s].max(0.0);
+                if rate[s] > 0.0 {
+                    h = h.min(0.1 * x / rate[s]);
+                }
+                best = best.min(0.9 * x);
+            }
+            if best <= 0.0 || h < 1e-9 {
+                return best.max(0.0);
+            }
+            if t >= 1.0 {
+                break;
+            }
+            t = (t + h).min(1.0);
+        }
+        best
+    }
+}
+
+impl<const N: usize> PotentialField<N> for JointSpaceChecker<N> {
+    /// Repulsion in joint space. For each moving shape and each obstacle
+    /// within the field's reach, the Cartesian force `f` of the field
+    /// (metres: `influence` and `unit` are workspace lengths, `gain` is in
+    /// field units) acts on the shape's point nearest the obstacle, and is
+    /// mapped to joints by `Jᵀ f / ‖J‖²_F`, `J` that point's positional
+    /// Jacobian: a joint displacement in radians that moves the point by at
+    /// most `|f|` to first order. `closest` is the smallest link–obstacle
+    /// distance (metres) among the acting ones.
+    fn repulsion(&self, q: &[f64; N], field: &RepulsiveField) -> Repulsion<N> {
+        let mut out = Repulsion::NONE;
+        if !q.iter().all(|v| v.is_finite()) {
+            return out;
+        }
+        self.with_frames(q, |frames| {
+            let joints = self.model.chain().joints();
+            for &s in &self.moving {
+                let shape = &self.model.shapes()[s];
+                let Some(k) = shape.carrier else { continue };
+                let pose = pose_of(&(Self::carrier_pose(frames, shape.carrier) * self.solids[s].1));
+                for (o, (solid, opose)) in self.obstacles.solids.iter().enumerate() {
+                    let (centre, reach) = self.obstacles.spheres[o];
+                    let margin = match field.source {
+                        RepulsionSource::Surface => field.influence,
+                        RepulsionSource::Centre => reach,
+                    };
+                    let Ok(points) = query::closest_points(
+                        &pose,
+                        self.solids[s].0.shape(),
+                        opose,
+                        solid.shape(),
+                        margin,
+                    ) else {
+                        continue;
+                    };
+                    let (x, direction, distance): (V3, V3, f64) = match points {
+                        ClosestPoints::Disjoint => continue,
+                        ClosestPoints::WithinMargin(ps, po) => {
+                            let x = [ps.x, ps.y, ps.z];
+                            let away = geometry::sub(&x, &[po.x, po.y, po.z]);
+                            let n = geometry::norm(&away);
+                            if n == 0.0 {
+                                continue;
+                            }
+                            (x, [away[0] / n, away[1] / n, away[2] / n], n)
+                        }
+                        ClosestPoints::Intersecting => {
+                            let c = pose.translation;
+                            let x = [c.x, c.y, c.z];
+                            let away = geometry::sub(&x, &centre);
+                            let n = geometry::norm(&away);
+                            if n == 0.0 {
+                                continue;
+                            }
+                            (x, [away[0] / n, away[1] / n, away[2] / n], 0.0)
+                        }
+                    };
+                    let (magnitude, closest) = match field.source {
+                        RepulsionSource::Surface if distance <= 0.0 => {
+                            (Repulsion::<N>::inside_magnitude(field), 0.0)
+                        }
+                        RepulsionSource::Surface => (field.magnitude_at(distance), distance),
+                        RepulsionSource::Centre => {
+                            let dc = geometry::norm(&geometry::sub(&x, &centre));
+                            if dc >= reach || dc == 0.0 {
+                                continue;
+                            }
+                            (field.magnitude_at(dc), dc)
+                        }
+                    };
+                    if magnitude == 0.0 {
+                        continue;
+                    }
+                    let f = [
+                        direction[0] * magnitude,
+                        direction[1] * magnitude,
+                        direction[2] * magnitude,
+                    ];
+                    let mut tau = [0.0; N];
+                    let mut norm2 = 0.0;
+                    for j in 0..=k {
+                        let frame = &frames.joints()[j];
+                        let w = frame.rotation * joints[j].axis.into_inner();
+                        let o_j = frame.translation.vector;
+                        let r = Point3::from(x).coords - o_j;
+                        let col = w.cross(&r);
+                        let col = [col.x, col.y, col.z];
+                        tau[j] = geometry::dot(&col, &f);
+                        norm2 += geometry::dot(&col, &col);
+                    }
+                    if norm2 <= 1e-18 {
+                        continue;
+                    }
+                    for j in 0..N {
+                        out.force[j] += tau[j] / norm2;
+                    }
+                    out.closest = out.closest.min(closest);
+                    out.acting += 1;
+                }
+            }
+        });
+        out
+    }
+}
