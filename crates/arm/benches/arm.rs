@@ -1,1 +1,105 @@
-fn main() {}
+//! One full-arm validity check of the C5 on the two-barrier scene (a table
+//! and two walls), through the generic path (chain FK + parry, the
+//! baseline), the fast path, and the batched fast path per configuration.
+//!
+//! Run: `cargo bench -p fieldtree-arm -- --warm-up-time 1 --measurement-time 3`
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fieldtree_arm::{CheckPath, JointSpaceChecker, LANES};
+use fieldtree_collision::WorldSpec3;
+use fieldtree_core::{MotionValidity, PointValidity};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn scene() -> WorldSpec3 {
+    toml::from_str(
+        r#"
+        bounds = { min = [-1.5, -1.5, -0.1], max = [1.5, 1.5, 1.5] }
+        [[obstacles]]
+        shape = "box"
+        min = [-0.8, -0.8, -0.05]
+        max = [1.0, 0.8, -0.002]
+        label = "table"
+        [[obstacles]]
+        shape = "box"
+        min = [0.30, 0.12, -0.002]
+        max = [0.75, 0.18, 0.35]
+        label = "barrier_left"
+        [[obstacles]]
+        shape = "box"
+        min = [0.30, -0.18, -0.002]
+        max = [0.75, -0.12, 0.35]
+        label = "barrier_right"
+    "#,
+    )
+    .unwrap()
+}
+
+fn validity(c: &mut Criterion) {
+    let fast = JointSpaceChecker::jaka_c5(&scene()).unwrap();
+    let generic = fast.clone().with_path(CheckPath::Generic);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let bounds = fieldtree_core::StateSpace::bounds(&fast);
+    let qs: Vec<[f64; 6]> = (0..1024)
+        .map(|_| std::array::from_fn(|i| rng.random_range(bounds.lower[i]..bounds.upper[i])))
+        .collect();
+    let valid = qs.iter().filter(|q| fast.point_valid(q)).count();
+    eprintln!(
+        "{valid}/{} of the benchmark configurations are valid",
+        qs.len()
+    );
+    let mut group = c.benchmark_group("c5_point_valid");
+    group.bench_function("generic_parry", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            black_box(generic.point_valid(black_box(&qs[i])))
+        })
+    });
+    group.bench_function("fast", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            black_box(fast.point_valid(black_box(&qs[i])))
+        })
+    });
+    group.bench_function("fast_batched_4_configurations", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + LANES) & 1023;
+            let batch: [[f64; 6]; LANES] = std::array::from_fn(|l| qs[(i + l) & 1023]);
+            black_box(fast.point_valid_batch(black_box(&batch)))
+        })
+    });
+    group.finish();
+
+    // One certified motion check of a planner-sized step (0.2 rad).
+    let steps: Vec<([f64; 6], [f64; 6])> = qs
+        .iter()
+        .filter(|q| fast.point_valid(q))
+        .map(|a| {
+            let b: [f64; 6] = std::array::from_fn(|i| {
+                (a[i] + 0.2 * (2.0 * rng.random::<f64>() - 1.0) / 6f64.sqrt())
+                    .clamp(bounds.lower[i], bounds.upper[i])
+            });
+            (*a, b)
+        })
+        .collect();
+    let mut group = c.benchmark_group("c5_motion_valid_0.2rad");
+    for (name, checker) in [("generic_parry", &generic), ("fast", &fast)] {
+        group.bench_function(name, |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % steps.len();
+                let (a, q) = &steps[i];
+                black_box(checker.motion_valid(black_box(a), black_box(q)))
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, validity);
+criterion_main!(benches);

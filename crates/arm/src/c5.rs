@@ -5,6 +5,9 @@
 //! several of one motion at once, and the compiler vectorises the lanes.
 //! Allocation-free; built only when the model matches the C5's structure.
 
+// Numeric kernels index fixed-size coordinate and lane arrays by number.
+#![allow(clippy::needless_range_loop)]
+
 use fieldtree_kinematics::{Chain, JointKind};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use parry3d_f64::math::Pose;
@@ -305,8 +308,8 @@ impl C5Fast {
                     radius,
                     half_length,
                 } => {
-                    let a = frame.to_world(&[0.0, 0.0, -half_length]);
-                    let b = frame.to_world(&[0.0, 0.0, *half_length]);
+                    let a = frame.world_of(&[0.0, 0.0, -half_length]);
+                    let b = frame.world_of(&[0.0, 0.0, *half_length]);
                     (a, b, *radius, Some((frame, *radius, *half_length)))
                 }
             },
@@ -320,8 +323,8 @@ impl C5Fast {
         match cylinder {
             None => geometry::segment_segment(&a0, &a1, b0, b1).0.sqrt() - ra - cap_b.radius,
             Some((frame, radius, half_length)) => {
-                let la = frame.to_local(b0);
-                let lb = frame.to_local(b1);
+                let la = frame.local_of(b0);
+                let lb = frame.local_of(b1);
                 geometry::segment_cylinder_distance(&la, &lb, radius, half_length) - cap_b.radius
             }
         }

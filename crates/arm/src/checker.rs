@@ -1,5 +1,8 @@
 //! The joint-space checker: the core seams for a robot among obstacles.
 
+// Numeric kernels index fixed-size coordinate and lane arrays by number.
+#![allow(clippy::needless_range_loop)]
+
 use std::cell::RefCell;
 
 use fieldtree_collision::WorldSpec3;
@@ -494,7 +497,7 @@ impl<const N: usize> JointSpaceChecker<N> {
         let mut h = f64::INFINITY;
         for &s in &self.moving {
             let x = d.obstacle[s];
-            if !(x > 0.0) {
+            if !is_positive(x) {
                 return -1.0;
             }
             if shape[s] > 0.0 {
@@ -503,7 +506,7 @@ impl<const N: usize> JointSpaceChecker<N> {
         }
         for p in 0..self.pairs.len() {
             let x = d.pair[p];
-            if !(x > 0.0) {
+            if !is_positive(x) {
                 return -1.0;
             }
             if pair[p] > 0.0 {
@@ -532,7 +535,7 @@ impl<const N: usize> JointSpaceChecker<N> {
         let ts = [0.0, 1.0, 1.0 / 3.0, 2.0 / 3.0];
         let mut h = [0.0; LANES];
         radius(&ts, &mut h);
-        if h.iter().any(|&x| !(x > 0.0)) {
+        if h.iter().any(|&x| !is_positive(x)) {
             return false;
         }
         // Uncovered pieces (t0, h0, t1, h1), depth first.
@@ -565,7 +568,7 @@ impl<const N: usize> JointSpaceChecker<N> {
             for l in 0..take {
                 let (t0, h0, t1, h1) = pieces[l];
                 let (m, h) = (mids[l], hm[l]);
-                if !(h > 0.0) || t1 - t0 < 1e-12 || evaluations > 200_000 {
+                if !is_positive(h) || t1 - t0 < 1e-12 || evaluations > 200_000 {
                     return false;
                 }
                 for piece in [(t0, h0, m, h), (m, h, t1, h1)] {
@@ -857,4 +860,10 @@ impl<const N: usize> PotentialField<N> for JointSpaceChecker<N> {
         });
         out
     }
+}
+
+/// `x > 0`, false for NaN (a distance of NaN is never free).
+#[inline(always)]
+fn is_positive(x: f64) -> bool {
+    x > 0.0
 }

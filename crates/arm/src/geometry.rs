@@ -3,6 +3,9 @@
 //! lanes vectorise. Written from the textbook formulas (closest points of two
 //! segments: Ericson, *Real-Time Collision Detection*, 5.1.9), not copied.
 
+// Numeric kernels index fixed-size coordinate and lane arrays by number.
+#![allow(clippy::needless_range_loop)]
+
 pub(crate) type V3 = [f64; 3];
 
 #[inline(always)]
@@ -84,7 +87,7 @@ pub(crate) struct Obb {
 
 impl Obb {
     #[inline(always)]
-    pub fn to_local(&self, p: &V3) -> V3 {
+    pub fn local_of(&self, p: &V3) -> V3 {
         let d = sub(p, &self.centre);
         [
             dot(&self.axes[0], &d),
@@ -94,7 +97,7 @@ impl Obb {
     }
 
     #[inline(always)]
-    pub fn to_world(&self, l: &V3) -> V3 {
+    pub fn world_of(&self, l: &V3) -> V3 {
         let mut w = self.centre;
         for (k, axis) in self.axes.iter().enumerate() {
             for (wi, ai) in w.iter_mut().zip(axis) {
@@ -107,7 +110,7 @@ impl Obb {
     /// Squared distance from a point to the box (0 inside).
     #[inline(always)]
     pub fn point_distance_squared(&self, p: &V3) -> f64 {
-        let l = self.to_local(p);
+        let l = self.local_of(p);
         let mut s = 0.0;
         for k in 0..3 {
             let e = (l[k].abs() - self.half[k]).max(0.0);
@@ -121,8 +124,8 @@ impl Obb {
     /// along the segment is convex and piecewise quadratic, with breaks where
     /// the segment crosses a face plane; each piece's minimum is closed-form.
     pub fn segment_distance(&self, a: &V3, b: &V3) -> (f64, f64) {
-        let c = self.to_local(a);
-        let d = sub(&self.to_local(b), &c);
+        let c = self.local_of(a);
+        let d = sub(&self.local_of(b), &c);
         let mut breaks = [0.0f64; 8];
         let mut n = 1;
         for k in 0..3 {
