@@ -205,14 +205,17 @@ pub fn min_distance(q: &[f64; 6], boxes: &[Aabb]) -> (f64, String) {
     best
 }
 
-/// C5 joint limits as the URDF states them (robots/jaka_c5.md).
+/// C5 joint limits (robots/jaka_c5.md).
 pub fn limits() -> [(f64, f64); 6] {
+    // The narrower of each bound of the data sheet (±270°, −85…265°, ±175°)
+    // and JAKA's published URDF (±6.28, −1.48…4.62, ±3.05 rad), written out
+    // here rather than read from robots/ (robots/jaka_c5.md).
     let deg = std::f64::consts::PI / 180.0;
     [
         (-270.0 * deg, 270.0 * deg),
-        (-85.0 * deg, 265.0 * deg),
-        (-175.0 * deg, 175.0 * deg),
-        (-85.0 * deg, 265.0 * deg),
+        (-1.48, 4.62),
+        (-3.05, 3.05),
+        (-1.48, 4.62),
         (-270.0 * deg, 270.0 * deg),
         (-270.0 * deg, 270.0 * deg),
     ]
