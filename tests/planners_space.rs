@@ -121,3 +121,60 @@ fn space_paths_are_valid_deterministic_and_found_at_the_reported_rate() {
         assert!(solved >= 19, "{}: {solved}/20", slot.name);
     }
 }
+
+#[test]
+fn timed_trajectories_stay_free_and_within_limits_at_every_millisecond() {
+    use fieldtree::scenario::BuiltWorld;
+    let scenario = Scenario::load(configs_dir().join("space_two_barriers.toml")).unwrap();
+    let oracle = RawSpace::load();
+    let case = scenario.base();
+    let pipeline = case.pipeline.as_ref().expect("the scenario has [timing]");
+    let BuiltWorld::Space { world, .. } = &case.world else {
+        panic!("a space world");
+    };
+    let rrt = case.planners.iter().position(|p| p.name == "rrt").unwrap();
+    let (v_max, a_max) = (
+        pipeline.limits.joints()[0].velocity,
+        pipeline.limits.joints()[0].acceleration,
+    );
+    for seed in 1..=10 {
+        let Some(Trace::Space(Ok(solution))) = case.run(rrt, seed).trace else {
+            panic!("seed {seed}: RRT solves this scene every time");
+        };
+        let (trajectory, metrics) = pipeline.run(&solution.path, world, seed).unwrap();
+        assert!(
+            metrics.shortened_length
+                <= fieldtree::planners::metrics::path_length(&solution.path) + 1e-9
+        );
+        assert_eq!(trajectory.start(), oracle.start);
+        assert_eq!(trajectory.end(), oracle.goal);
+        let steps = (trajectory.duration() / 0.001).ceil() as usize;
+        let (mut q, mut dq, mut ddq) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        let mut previous: Option<[f64; 3]> = None;
+        for k in 0..=steps {
+            let t = (k as f64 * 0.001).min(trajectory.duration());
+            trajectory
+                .sample_into_slices(t, &mut q, &mut dq, &mut ddq)
+                .unwrap();
+            // The blends too: each 1 ms step densely against the raw boxes.
+            if let Some(p) = previous {
+                assert_eq!(
+                    oracle.first_collision(&[p, q], 0.0005),
+                    None,
+                    "seed {seed} at {t} s"
+                );
+            }
+            previous = Some(q);
+            for axis in 0..3 {
+                assert!(
+                    dq[axis].abs() <= v_max * (1.0 + 1e-6),
+                    "seed {seed}: speed {dq:?} at {t}"
+                );
+                assert!(
+                    ddq[axis].abs() <= a_max * (1.0 + 1e-6),
+                    "seed {seed}: acceleration {ddq:?} at {t}"
+                );
+            }
+        }
+    }
+}

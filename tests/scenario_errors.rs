@@ -382,3 +382,25 @@ fn unreadable_file() {
         "{e}"
     );
 }
+
+#[test]
+fn timing_tables() {
+    let space = std::fs::read_to_string(configs_dir().join("space_two_barriers.toml")).unwrap();
+    let error = |text: &str| {
+        Scenario::from_toml(text, Path::new("configs/broken.toml"))
+            .map(|_| ())
+            .unwrap_err()
+            .to_string()
+    };
+    let e = error(&space.replace("velocity = 0.5           # m/s per axis\n", ""));
+    assert!(e.contains("timing.velocity = (missing)"), "{e}");
+    let e = error(&space.replace("acceleration = 2.0 ", "acceleration = -2.0 "));
+    assert!(e.contains("timing.acceleration = -2"), "{e}");
+    let e = error(&space.replace("profile = \"time_optimal\"", "profile = \"s_curve\""));
+    assert!(e.contains("timing.profile") && e.contains("jerk"), "{e}");
+    let e = error(&space.replace(
+        "sample_period = 0.001",
+        "sample_period = 0.001\nperiod = 1.0",
+    ));
+    assert!(e.contains("timing") && e.contains("period"), "{e}");
+}

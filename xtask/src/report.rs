@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use fieldtree::scenario::{Case, Claim, Metric, ScenarioResults, Subject};
+use fieldtree::scenario::{Case, Claim, Metric, ScenarioResults, Subject, WorldKind};
 
 use crate::figures;
 use crate::stats::{Summary, welch_t, wilson_interval};
@@ -43,6 +43,9 @@ fn decimals(metric: Metric, shift: usize) -> usize {
         Metric::InflectionPoints => 1,
         Metric::CurvatureVariation | Metric::RedundantNodeRatio => 3,
         Metric::RunningTime => 6,
+        Metric::ShortenedLength => shift,
+        Metric::TrajectoryDuration | Metric::PeakAcceleration | Metric::EnergyProxy => 3,
+        Metric::AbruptTransitions => 1,
     }
 }
 
@@ -119,6 +122,47 @@ pub fn csv(results: &[ScenarioResults]) -> String {
         }
     }
     out
+}
+
+/// What `[timing]` made of every successful run that has one, keyed as in
+/// [`csv`]; `None` when no scenario has `[timing]`.
+pub fn timed_csv(results: &[ScenarioResults]) -> Option<String> {
+    let mut out = String::from(
+        "scenario,variant,algorithm,seed,timing_outcome,shortened_length,shortened_waypoints,\
+         trajectory_duration_s,peak_acceleration,abrupt_transitions,energy_proxy\n",
+    );
+    let mut any = false;
+    for r in results {
+        for run in &r.runs {
+            let Some(timed) = &run.timed else {
+                continue;
+            };
+            any = true;
+            let key = format!(
+                "{},{},{},{}",
+                r.scenario.name(),
+                run.subject.variant.as_deref().unwrap_or(""),
+                run.subject.planner,
+                run.seed
+            );
+            let _ = match timed {
+                Ok(t) => writeln!(
+                    out,
+                    "{key},ok,{:.6},{},{:.6},{:.6},{},{:.6}",
+                    t.shortened_length,
+                    t.shortened_waypoints,
+                    t.duration,
+                    t.peak_acceleration,
+                    t.abrupt_transitions,
+                    t.energy_proxy
+                ),
+                // The reason goes to the report's failure line; here a
+                // comma-free marker keeps the file a plain table.
+                Err(_) => writeln!(out, "{key},refused,,,,,,"),
+            };
+        }
+    }
+    any.then_some(out)
 }
 
 /// Wall-clock seconds of every run, keyed as in [`csv`].
@@ -359,10 +403,13 @@ fn metrics_tables(out: &mut String, r: &ScenarioResults, case: &Case, unit: &str
     );
     let mut header = String::from("| Algorithm | Success |");
     let mut rule = String::from("|---|---|");
+    // The timed trajectory's metrics only where `[timing]` made one.
     let shown: Vec<Metric> = Metric::ALL
         .iter()
         .copied()
-        .filter(|m| *m != Metric::RunningTime)
+        .filter(|m| *m != Metric::RunningTime && (case.pipeline.is_some() || !m.is_timed()))
+        // Degrees per 0.1 s mean something for joints only.
+        .filter(|m| *m != Metric::AbruptTransitions || case.world.kind() == WorldKind::Arm)
         .collect();
     for m in &shown {
         let _ = write!(header, " {} |", m.label());
@@ -402,6 +449,13 @@ fn metrics_tables(out: &mut String, r: &ScenarioResults, case: &Case, unit: &str
     for (order, subject) in subjects.iter().enumerate() {
         for run in r.of(subject).filter(|run| !run.is_ok()) {
             *failures.entry((order, run.outcome)).or_default() += 1;
+        }
+    }
+    for (order, subject) in subjects.iter().enumerate() {
+        for run in r.of(subject) {
+            if let Some(Err(_)) = &run.timed {
+                *failures.entry((order, "timing_refused")).or_default() += 1;
+            }
         }
     }
     if !failures.is_empty() {

@@ -225,6 +225,9 @@ fn stage_outputs(
     }
     set.write("data/runs.csv", report::csv(results).as_bytes())?;
     set.write("data/timings.csv", report::timings_csv(results).as_bytes())?;
+    if let Some(timed) = report::timed_csv(results) {
+        set.write("data/timed.csv", timed.as_bytes())?;
+    }
     let text = report::markdown(results, runs_override);
     set.write("reproduction.md", text.as_bytes())?;
     Ok(figures)

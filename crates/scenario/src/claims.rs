@@ -23,11 +23,21 @@ pub enum Metric {
     MinClearance,
     /// Tree nodes not on the path over all tree nodes.
     RedundantNodeRatio,
+    /// Length after shortcutting (`[timing]`), world units.
+    ShortenedLength,
+    /// Duration of the timed trajectory, seconds.
+    TrajectoryDuration,
+    /// Largest |acceleration| of any joint or axis along the trajectory.
+    PeakAcceleration,
+    /// 0.1 s windows in which a joint moved more than 5°, summed over joints.
+    AbruptTransitions,
+    /// Σ ∫ |q̇ q̈| dt along the trajectory, a proxy for mechanical effort.
+    EnergyProxy,
 }
 
 impl Metric {
     /// Every metric, in report order.
-    pub const ALL: [Metric; 7] = [
+    pub const ALL: [Metric; 12] = [
         Metric::PathLength,
         Metric::RunningTime,
         Metric::Iterations,
@@ -35,7 +45,24 @@ impl Metric {
         Metric::CurvatureVariation,
         Metric::MinClearance,
         Metric::RedundantNodeRatio,
+        Metric::ShortenedLength,
+        Metric::TrajectoryDuration,
+        Metric::PeakAcceleration,
+        Metric::AbruptTransitions,
+        Metric::EnergyProxy,
     ];
+
+    /// Whether the metric is of the timed trajectory (needs `[timing]`).
+    pub fn is_timed(self) -> bool {
+        matches!(
+            self,
+            Self::ShortenedLength
+                | Self::TrajectoryDuration
+                | Self::PeakAcceleration
+                | Self::AbruptTransitions
+                | Self::EnergyProxy
+        )
+    }
 
     /// Column name in data files.
     pub fn name(self) -> &'static str {
@@ -47,6 +74,11 @@ impl Metric {
             Self::CurvatureVariation => "curvature_variation",
             Self::MinClearance => "min_clearance",
             Self::RedundantNodeRatio => "redundant_node_ratio",
+            Self::ShortenedLength => "shortened_length",
+            Self::TrajectoryDuration => "trajectory_duration_s",
+            Self::PeakAcceleration => "peak_acceleration",
+            Self::AbruptTransitions => "abrupt_transitions",
+            Self::EnergyProxy => "energy_proxy",
         }
     }
 
@@ -60,6 +92,11 @@ impl Metric {
             Self::CurvatureVariation => "curvature variation coefficient",
             Self::MinClearance => "minimum clearance",
             Self::RedundantNodeRatio => "redundant-node ratio",
+            Self::ShortenedLength => "shortened length",
+            Self::TrajectoryDuration => "trajectory duration (s)",
+            Self::PeakAcceleration => "peak acceleration",
+            Self::AbruptTransitions => "abrupt transitions (>5° per 0.1 s)",
+            Self::EnergyProxy => "energy proxy",
         }
     }
 }

@@ -32,6 +32,7 @@
 
 mod claims;
 mod error;
+mod pipeline;
 mod registry;
 mod run;
 mod scenario;
@@ -40,6 +41,7 @@ mod world;
 
 pub use claims::{Claim, Metric, PaperRow, PaperSpec, Subject};
 pub use error::{FieldIssue, ScenarioError};
+pub use pipeline::{Pipeline, Profile, TimedMetrics};
 pub use registry::{
     BuildContext, PlannerEntry, PointWorlds, Registry, ScenarioPlanner, SharedParams,
 };

@@ -11,6 +11,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use crate::claims::{Metric, Subject};
+use crate::pipeline::TimedMetrics;
 use crate::registry::ScenarioPlanner;
 use crate::scenario::{Case, Scenario};
 use crate::world::BuiltWorld;
@@ -122,6 +123,9 @@ pub struct RunRecord {
     pub seconds: f64,
     /// Metrics of the returned path; `None` for a failure.
     pub metrics: Option<PathMetrics>,
+    /// What `[timing]` made of the path: `None` without `[timing]` or a
+    /// path; `Some(Err)` when a timing step refused it (with why).
+    pub timed: Option<Result<TimedMetrics, String>>,
 }
 
 impl RunRecord {
@@ -142,6 +146,16 @@ impl RunRecord {
             Metric::CurvatureVariation => m.curvature_variation?,
             Metric::MinClearance => m.min_clearance,
             Metric::RedundantNodeRatio => m.redundant_node_ratio,
+            timed => {
+                let t = self.timed.as_ref()?.as_ref().ok()?;
+                match timed {
+                    Metric::ShortenedLength => t.shortened_length,
+                    Metric::TrajectoryDuration => t.duration,
+                    Metric::PeakAcceleration => t.peak_acceleration,
+                    Metric::AbruptTransitions => t.abrupt_transitions as f64,
+                    _ => t.energy_proxy,
+                }
+            }
         })
     }
 }
@@ -187,7 +201,7 @@ impl Case {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let started = Instant::now();
         let turn = self.spec.metrics.inflection_min_turn_deg;
-        let (iterations, seconds, metrics, trace) = match &self.world {
+        let (iterations, seconds, metrics, trace, timed) = match &self.world {
             BuiltWorld::Plane { world, start, goal } => {
                 let result = solve_plane(
                     slot.planner.as_ref(),
@@ -200,7 +214,8 @@ impl Case {
                 let (i, s, m, r) = record(result, started.elapsed().as_secs_f64(), |sol| {
                     measure(sol, world, turn)
                 });
-                (i, s, m, Trace::Plane(r))
+                let timed = self.time(r.as_ref().ok().map(|s| s.path.as_slice()), world, seed);
+                (i, s, m, Trace::Plane(r), timed)
             }
             BuiltWorld::Space { world, start, goal } => {
                 let result = solve_space(
@@ -214,7 +229,8 @@ impl Case {
                 let (i, s, m, r) = record(result, started.elapsed().as_secs_f64(), |sol| {
                     measure(sol, world, turn)
                 });
-                (i, s, m, Trace::Space(r))
+                let timed = self.time(r.as_ref().ok().map(|s| s.path.as_slice()), world, seed);
+                (i, s, m, Trace::Space(r), timed)
             }
         };
         RunRecord {
@@ -230,7 +246,27 @@ impl Case {
             iterations,
             seconds,
             metrics,
+            timed,
         }
+    }
+
+    /// `[timing]`'s pipeline on a returned path, if the case has one.
+    fn time<const N: usize, W>(
+        &self,
+        path: Option<&[[f64; N]]>,
+        world: &W,
+        seed: u64,
+    ) -> Option<Result<TimedMetrics, String>>
+    where
+        W: fieldtree_core::MotionValidity<N> + fieldtree_core::Clearance<N>,
+    {
+        let (pipeline, path) = (self.pipeline.as_ref()?, path?);
+        Some(
+            pipeline
+                .run(path, world, seed)
+                .map(|(_, m)| m)
+                .map_err(|e| e.to_string()),
+        )
     }
 }
 

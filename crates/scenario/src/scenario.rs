@@ -7,6 +7,7 @@ use fieldtree_core::Budget;
 
 use crate::claims::Subject;
 use crate::error::{FieldIssue, ScenarioError, fmt_f64, non_negative, positive, probability};
+use crate::pipeline::Pipeline;
 use crate::registry::{BuildContext, Registry, ScenarioPlanner, SharedParams};
 use crate::schema::ScenarioFile;
 use crate::world::{self, BuiltWorld};
@@ -48,6 +49,8 @@ pub struct Case {
     pub budget: Budget,
     /// Table 1 in world units.
     pub shared: SharedParams,
+    /// `[timing]`, when every returned path is also shortened, blended and timed.
+    pub pipeline: Option<Pipeline>,
 }
 
 impl Case {
@@ -488,6 +491,16 @@ fn build_case(
             planner,
         });
     }
+    let pipeline = match &spec.timing {
+        None => None,
+        Some(table) => {
+            let dimension = match &world {
+                BuiltWorld::Plane { .. } => 2,
+                BuiltWorld::Space { .. } => 3,
+            };
+            Some(Pipeline::from_table(table, dimension, None)?)
+        }
+    };
     Ok(Case {
         variant: variant.map(|v| v.name.clone()),
         title: variant.map_or_else(|| meta.title.clone(), |v| v.title.clone()),
@@ -500,5 +513,6 @@ fn build_case(
             time_limit,
         },
         shared,
+        pipeline,
     })
 }

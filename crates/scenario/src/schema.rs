@@ -140,6 +140,9 @@ pub struct ScenarioFile {
     pub planners: BTreeMap<String, toml::Table>,
     /// `[metrics]`.
     pub metrics: MetricsSpec,
+    /// `[timing]`: shorten, blend and time every returned path; none when absent.
+    #[serde(default)]
+    pub timing: Option<toml::Table>,
     /// `[[variants]]`.
     #[serde(default)]
     pub variants: Vec<VariantSpec>,

@@ -1,0 +1,245 @@
+//! One pipeline from a planner's path to a timed trajectory, driven by the
+//! scenario's `[timing]` table: shortcut (every shortcut re-checked with the
+//! planner's own motion validity) → corner blending (every arc re-checked,
+//! with the margin the blend's chord check needs) → time parameterisation
+//! under the robot's joint limits → trajectory metrics.
+
+use fieldtree_core::{Clearance, JointLimit, JointLimits, MotionValidity, vector};
+use fieldtree_timing::{
+    BlendOptions, JointPath, ShortcutOptions, TimeOptimalOptions, TimingError, Trajectory,
+    blend_corners, s_curve, shortcut, time_optimal, trajectory_metrics, trapezoidal,
+};
+use serde::Deserialize;
+
+use crate::error::{FieldIssue, non_negative, positive};
+
+/// How the shortened path is timed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Profile {
+    /// Blended corners, time-optimal under velocity and acceleration limits.
+    TimeOptimal,
+    /// Stop at every waypoint, trapezoidal velocity per segment (baseline).
+    Trapezoidal,
+    /// Stop at every waypoint, jerk-limited per segment.
+    SCurve,
+}
+
+/// `[timing]` as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TimingSpec {
+    /// `time_optimal`, `trapezoidal` or `s_curve`.
+    profile: Profile,
+    /// Random shortcut attempts (0: none); seeded by the run's seed.
+    shortcut_iterations: usize,
+    /// Largest deviation of a blend from its corner, world units (0: stop at
+    /// corners); only the time-optimal profile blends.
+    max_deviation: f64,
+    /// Sampling period of the trajectory metrics, seconds.
+    sample_period: f64,
+    /// Per-axis speed limit of a point robot, world units per second. An
+    /// arm's limits come from its URDF instead.
+    #[serde(default)]
+    velocity: Option<f64>,
+    /// Per-axis acceleration limit of a point robot, world units per s².
+    #[serde(default)]
+    acceleration: Option<f64>,
+    /// Per-axis jerk limit of a point robot (the S-curve needs it).
+    #[serde(default)]
+    jerk: Option<f64>,
+}
+
+/// A validated `[timing]` table with the limits it times under.
+#[derive(Debug, Clone)]
+pub struct Pipeline {
+    /// The profile.
+    pub profile: Profile,
+    /// Shortcut attempts.
+    pub shortcut_iterations: usize,
+    /// Blend deviation bound, world units.
+    pub max_deviation: f64,
+    /// Metrics sampling period, s.
+    pub sample_period: f64,
+    /// Limits, one per axis or joint.
+    pub limits: JointLimits,
+}
+
+/// What the pipeline made of one path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedMetrics {
+    /// Length of the shortened path (before blending), world units.
+    pub shortened_length: f64,
+    /// Waypoints of the shortened path.
+    pub shortened_waypoints: usize,
+    /// Trajectory duration, s.
+    pub duration: f64,
+    /// The largest |acceleration| of any axis or joint, per s².
+    pub peak_acceleration: f64,
+    /// Windows of 0.1 s in which a joint moved more than 5°, summed over joints.
+    pub abrupt_transitions: usize,
+    /// Σ ∫ |q̇ q̈| dt, a proxy for mechanical effort.
+    pub energy_proxy: f64,
+}
+
+impl Pipeline {
+    /// Reads `[timing]`. A point robot (`joint_limits` = `None`) must give
+    /// its limits there; an arm (`Some`, from its URDF) must not.
+    pub(crate) fn from_table(
+        table: &toml::Table,
+        dimension: usize,
+        joint_limits: Option<&JointLimits>,
+    ) -> Result<Self, FieldIssue> {
+        let spec: TimingSpec =
+            toml::Value::Table(table.clone())
+                .try_into()
+                .map_err(|e: toml::de::Error| FieldIssue::Schema {
+                    table: "timing".into(),
+                    message: e.message().trim_end().to_owned(),
+                })?;
+        let max_deviation = non_negative("timing.max_deviation", spec.max_deviation)?;
+        let sample_period = positive("timing.sample_period", spec.sample_period)?;
+        if sample_period > 1.0 {
+            return Err(FieldIssue::value(
+                "timing.sample_period",
+                sample_period,
+                "at most 1 s (the abrupt-transition windows are 0.1 s)",
+            ));
+        }
+        if spec.shortcut_iterations > 100_000 {
+            return Err(FieldIssue::value(
+                "timing.shortcut_iterations",
+                spec.shortcut_iterations,
+                "at most 100000: each attempt is a motion check",
+            ));
+        }
+        let limits = match joint_limits {
+            Some(robot) => {
+                for (field, v) in [
+                    ("timing.velocity", spec.velocity),
+                    ("timing.acceleration", spec.acceleration),
+                    ("timing.jerk", spec.jerk),
+                ] {
+                    if let Some(v) = v {
+                        return Err(FieldIssue::value(
+                            field,
+                            v,
+                            "an arm's limits come from its URDF, its one source; remove this",
+                        ));
+                    }
+                }
+                robot.clone()
+            }
+            None => {
+                let need = |field: &str, v: Option<f64>| {
+                    v.ok_or_else(|| {
+                        FieldIssue::value(field, "(missing)", "a point robot's limit, per axis")
+                    })
+                    .and_then(|v| positive(field, v))
+                };
+                let velocity = need("timing.velocity", spec.velocity)?;
+                let acceleration = need("timing.acceleration", spec.acceleration)?;
+                let jerk = match spec.jerk {
+                    Some(j) => positive("timing.jerk", j)?,
+                    None => f64::INFINITY,
+                };
+                let axis = JointLimit {
+                    velocity,
+                    acceleration,
+                    jerk,
+                    ..JointLimit::UNLIMITED
+                };
+                JointLimits::new(vec![axis; dimension])
+                    .map_err(|e| FieldIssue::value("timing", e.value, e.reason))?
+            }
+        };
+        if spec.profile == Profile::SCurve && limits.joints().iter().any(|l| !l.jerk.is_finite()) {
+            return Err(FieldIssue::value(
+                "timing.profile",
+                "\"s_curve\"",
+                "needs a finite jerk limit on every axis (timing.jerk, or the URDF's)",
+            ));
+        }
+        Ok(Self {
+            profile: spec.profile,
+            shortcut_iterations: spec.shortcut_iterations,
+            max_deviation,
+            sample_period,
+            limits,
+        })
+    }
+
+    /// Shortens, blends and times `path` in `world`; `seed` seeds the
+    /// shortcut attempts.
+    ///
+    /// # Errors
+    /// A [`TimingError`] from a step (a path the planner returned always
+    /// passes the first check, since every one of its motions was checked).
+    pub fn run<const N: usize, W>(
+        &self,
+        path: &[[f64; N]],
+        world: &W,
+        seed: u64,
+    ) -> Result<(Trajectory, TimedMetrics), TimingError>
+    where
+        W: MotionValidity<N> + Clearance<N> + ?Sized,
+    {
+        let as_state = |q: &[f64]| -> [f64; N] { std::array::from_fn(|i| q[i]) };
+        let exact = |a: &[f64], b: &[f64]| world.motion_valid(&as_state(a), &as_state(b));
+        let raw = JointPath::from_states(path)?;
+        let shortened = if self.shortcut_iterations > 0 && path.len() > 2 {
+            shortcut(
+                &raw,
+                exact,
+                ShortcutOptions {
+                    iterations: self.shortcut_iterations,
+                    seed,
+                },
+            )?
+        } else {
+            raw
+        };
+        let trajectory = match self.profile {
+            Profile::TimeOptimal => {
+                let options = BlendOptions::with_max_deviation(self.max_deviation);
+                // A blend is checked as a chain of chords within
+                // `arc_check_tolerance` of its arc, so a chord must clear
+                // obstacles by that much for the arc to be free too. A piece
+                // of one of the shortened path's own segments is not a chord
+                // of anything: the exact check is the whole truth for it.
+                let margin = options.arc_check_tolerance;
+                let lines: Vec<[[f64; N]; 2]> = shortened
+                    .waypoints()
+                    .zip(shortened.waypoints().skip(1))
+                    .map(|(a, b)| [as_state(a), as_state(b)])
+                    .collect();
+                let on_a_line = |a: &[f64; N], b: &[f64; N]| {
+                    lines.iter().any(|[p, q]| {
+                        let scale = vector::distance(p, q).max(1.0);
+                        vector::point_segment_distance(a, p, q) <= 1e-12 * scale
+                            && vector::point_segment_distance(b, p, q) <= 1e-12 * scale
+                    })
+                };
+                let with_margin = |a: &[f64], b: &[f64]| {
+                    let (a, b) = (as_state(a), as_state(b));
+                    world.motion_valid(&a, &b)
+                        && (on_a_line(&a, &b) || world.motion_clearance(&a, &b) > margin)
+                };
+                let blended = blend_corners(&shortened, options, with_margin)?;
+                time_optimal(&blended, &self.limits, TimeOptimalOptions::default())?
+            }
+            Profile::Trapezoidal => trapezoidal(&shortened, &self.limits)?,
+            Profile::SCurve => s_curve(&shortened, &self.limits)?,
+        };
+        let m = trajectory_metrics(&trajectory, self.sample_period)?;
+        let metrics = TimedMetrics {
+            shortened_length: shortened.length(),
+            shortened_waypoints: shortened.waypoint_count(),
+            duration: m.duration,
+            peak_acceleration: m.max_peak_acceleration(),
+            abrupt_transitions: m.abrupt_transition_total(),
+            energy_proxy: m.energy_proxy,
+        };
+        Ok((trajectory, metrics))
+    }
+}
