@@ -7,52 +7,25 @@
 //! beside the exact one), so figures are read as ratios on a noisy machine.
 
 use std::hint::black_box;
-use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fieldtree_collision::{
-    MotionValidity, PointValidity, RepulsionSource, RepulsiveField, StateSpace, World2, WorldSpec2,
-    vector,
-};
+use fieldtree_collision::{MotionValidity, PointValidity, StateSpace, World2, vector};
 use fieldtree_planners::{
-    Budget, InformedRrtStar, NearestIndex, Planner, Problem, Rrt, RrtApf, RrtApfParams, RrtConnect,
+    Budget, InformedRrtStar, NearestIndex, Planner, Problem, Rrt, RrtApf, RrtConnect,
     RrtConnectParams, RrtParams, RrtStar, RrtStarParams, Termination,
 };
-use fieldtree_sampling::BiasKind;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// The `[world]` table of a scenario file, read without the facade crate
-/// (which depends on this one).
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 fn world(name: &str) -> World2 {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../configs/{name}.toml"));
-    let doc: toml::Table = std::fs::read_to_string(path).unwrap().parse().unwrap();
-    let mut table = doc["world"].as_table().unwrap().clone();
-    // `kind` is the scenario's world kind, not part of a 2-D world spec.
-    table.remove("kind");
-    let spec: WorldSpec2 = toml::Value::Table(table).try_into().unwrap();
-    spec.build().unwrap()
+    common::config_world(name)
 }
 
-/// Table 1 at 100 px per paper unit, as configs/env_a.toml sets it.
 fn paper_rrt_apf() -> RrtApf {
-    RrtApf::new(RrtApfParams {
-        step: 50.0,
-        goal_sample_rate: 0.15,
-        goal_region: 60.0,
-        bias: BiasKind::NormalizedStep,
-        k_att: 2.0,
-        repulsion: RepulsiveField {
-            source: RepulsionSource::Surface,
-            gain: 1.5,
-            influence: 120.0,
-            unit: 100.0,
-        },
-        too_close: 25.0,
-        max_push: 50.0,
-        reselect_attempts: 2,
-    })
-    .unwrap()
+    common::table1_rrt_apf()
 }
 
 fn planners(c: &mut Criterion) {

@@ -6,45 +6,11 @@
 //! evidence that the index still answers exactly on those trees: every
 //! nearest-neighbour and radius query is compared with a linear scan.
 
-use std::path::Path;
+mod common;
 
-use fieldtree_collision::{World2, WorldSpec2};
-use fieldtree_planners::{
-    Budget, NearestIndex, PassageGuard, PlanError, Planner, Problem, RrtApf, RrtApfParams,
-};
-use fieldtree_sampling::BiasKind;
+use fieldtree_planners::{Budget, NearestIndex, PassageGuard, PlanError, Planner, Problem};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-fn narrow_passage() -> World2 {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/narrow_passage.toml");
-    let doc: toml::Table = std::fs::read_to_string(path).unwrap().parse().unwrap();
-    let mut table = doc["world"].as_table().unwrap().clone();
-    table.remove("kind");
-    let spec: WorldSpec2 = toml::Value::Table(table).try_into().unwrap();
-    spec.build().unwrap()
-}
-
-fn paper_rrt_apf() -> RrtApf {
-    RrtApf::new(RrtApfParams {
-        step: 50.0,
-        goal_sample_rate: 0.15,
-        goal_region: 60.0,
-        bias: BiasKind::NormalizedStep,
-        k_att: 2.0,
-        repulsion: fieldtree_collision::RepulsiveField {
-            source: fieldtree_collision::RepulsionSource::Surface,
-            gain: 1.5,
-            influence: 120.0,
-            unit: 100.0,
-        },
-        too_close: 25.0,
-        max_push: 50.0,
-        reselect_attempts: 2,
-    })
-    .unwrap()
-    .with_passage_guard(PassageGuard::PAPER)
-}
 
 fn d2(a: &[f64; 2], b: &[f64; 2]) -> f64 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
@@ -52,9 +18,9 @@ fn d2(a: &[f64; 2], b: &[f64; 2]) -> f64 {
 
 #[test]
 fn the_index_is_exact_on_trees_piled_along_a_wall() {
-    let world = narrow_passage();
+    let world = common::config_world("narrow_passage");
     let problem = Problem::new(&world, [50.0, 50.0], [950.0, 950.0]);
-    let planner = paper_rrt_apf();
+    let planner = common::table1_rrt_apf().with_passage_guard(PassageGuard::PAPER);
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     let mut checked_trees = 0;
     for seed in 1..=100 {

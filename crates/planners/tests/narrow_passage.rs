@@ -2,24 +2,17 @@
 //! passage guard (the default) its success rate is RRT's within noise, where
 //! section 2.4 as written almost never gets through (2 of 100 seeds).
 
-use std::path::Path;
+mod common;
 
-use fieldtree_collision::{World2, WorldSpec2};
+use fieldtree_collision::World2;
 use fieldtree_planners::{
     ApfGuidance, Budget, Planner, Problem, Rrt, RrtApf, RrtApfParams, RrtParams,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-/// The `[world]` of configs/narrow_passage.toml, read without the scenario
-/// crate (which depends on this one).
 fn map() -> World2 {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/narrow_passage.toml");
-    let doc: toml::Table = std::fs::read_to_string(path).unwrap().parse().unwrap();
-    let mut table = doc["world"].as_table().unwrap().clone();
-    table.remove("kind");
-    let spec: WorldSpec2 = toml::Value::Table(table).try_into().unwrap();
-    spec.build().unwrap()
+    common::config_world("narrow_passage")
 }
 
 fn rate<P: Planner<2, World2>>(planner: &P, world: &World2, seeds: u64) -> f64 {

@@ -176,31 +176,12 @@ fn measure<const N: usize, W: fieldtree_core::Clearance<N>>(
     }
 }
 
-fn record<const N: usize>(
-    result: Result<Solution<N>, PlanError<N>>,
-    wall: f64,
-    measure: impl Fn(&Solution<N>) -> PathMetrics,
-) -> (
-    usize,
-    f64,
-    Option<PathMetrics>,
-    Result<Solution<N>, PlanError<N>>,
-) {
-    let (iterations, seconds) = match &result {
-        Ok(s) => (s.stats.iterations, s.elapsed.as_secs_f64()),
-        Err(e) => (e.stats().map_or(0, |s| s.iterations), wall),
-    };
-    let metrics = result.as_ref().ok().map(measure);
-    (iterations, seconds, metrics, result)
-}
-
 impl Case {
     /// Runs `planner` once with `ChaCha8Rng::seed_from_u64(seed)` and measures its path.
     pub fn run(&self, planner: usize, seed: u64) -> RunRecord {
         let slot = &self.planners[planner];
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let started = Instant::now();
-        let turn = self.spec.metrics.inflection_min_turn_deg;
         let (iterations, seconds, metrics, trace, timed) = match &self.world {
             BuiltWorld::Plane { world, start, goal } => {
                 let result = solve_plane(
@@ -211,11 +192,8 @@ impl Case {
                     &mut rng,
                     &self.budget,
                 );
-                let (i, s, m, r) = record(result, started.elapsed().as_secs_f64(), |sol| {
-                    measure(sol, world, turn)
-                });
-                let timed = self.time(r.as_ref().ok().map(|s| s.path.as_slice()), world, seed);
-                (i, s, m, Trace::Plane(r), timed)
+                let (i, s, m, r, t) = self.finish(result, started, world, seed);
+                (i, s, m, Trace::Plane(r), t)
             }
             BuiltWorld::Space { world, start, goal } => {
                 let result = solve_space(
@@ -226,11 +204,8 @@ impl Case {
                     &mut rng,
                     &self.budget,
                 );
-                let (i, s, m, r) = record(result, started.elapsed().as_secs_f64(), |sol| {
-                    measure(sol, world, turn)
-                });
-                let timed = self.time(r.as_ref().ok().map(|s| s.path.as_slice()), world, seed);
-                (i, s, m, Trace::Space(r), timed)
+                let (i, s, m, r, t) = self.finish(result, started, world, seed);
+                (i, s, m, Trace::Space(r), t)
             }
         };
         RunRecord {
@@ -248,6 +223,36 @@ impl Case {
             metrics,
             timed,
         }
+    }
+
+    /// Iterations, seconds, path metrics and the timed trajectory's metrics
+    /// of one planner result.
+    #[allow(clippy::type_complexity)]
+    fn finish<const N: usize, W>(
+        &self,
+        result: Result<Solution<N>, PlanError<N>>,
+        started: Instant,
+        world: &W,
+        seed: u64,
+    ) -> (
+        usize,
+        f64,
+        Option<PathMetrics>,
+        Result<Solution<N>, PlanError<N>>,
+        Option<Result<TimedMetrics, String>>,
+    )
+    where
+        W: fieldtree_core::MotionValidity<N> + fieldtree_core::Clearance<N>,
+    {
+        let wall = started.elapsed().as_secs_f64();
+        let (iterations, seconds) = match &result {
+            Ok(s) => (s.stats.iterations, s.elapsed.as_secs_f64()),
+            Err(e) => (e.stats().map_or(0, |s| s.iterations), wall),
+        };
+        let turn = self.spec.metrics.inflection_min_turn_deg;
+        let metrics = result.as_ref().ok().map(|sol| measure(sol, world, turn));
+        let timed = self.time(result.as_ref().ok().map(|s| s.path.as_slice()), world, seed);
+        (iterations, seconds, metrics, result, timed)
     }
 
     /// `[timing]`'s pipeline on a returned path, if the case has one.
