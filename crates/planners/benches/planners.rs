@@ -11,7 +11,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use fieldtree_collision::{MotionValidity, PointValidity, StateSpace, World2, vector};
 use fieldtree_planners::{
-    Budget, InformedRrtStar, NearestIndex, Planner, Problem, Rrt, RrtApf, RrtConnect,
+    Budget, InformedRrtStar, NearestIndex, PassageGuard, Planner, Problem, Rrt, RrtApf, RrtConnect,
     RrtConnectParams, RrtParams, RrtStar, RrtStarParams, Termination,
 };
 use rand::{RngExt, SeedableRng};
@@ -47,6 +47,17 @@ fn planners(c: &mut Criterion) {
             seed += 1;
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             black_box(rrt_apf.solve(&problem, &mut rng, &budget).ok())
+        })
+    });
+    // Section 2.4 as written, which the paper's scenarios run: the
+    // algorithm this group measured before the passage guard existed.
+    let as_written = paper_rrt_apf().with_passage_guard(PassageGuard::PAPER);
+    let mut seed = 0u64;
+    g.bench_function("rrt_apf_as_written", |b| {
+        b.iter(|| {
+            seed += 1;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            black_box(as_written.solve(&problem, &mut rng, &budget).ok())
         })
     });
     let mut seed = 0u64;
