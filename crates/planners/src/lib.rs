@@ -77,12 +77,19 @@ mod rrt_star;
 mod tree_search;
 
 pub use apf::{Apf, ApfParams};
+// Types that appear in this crate's public signatures, so a user needs no
+// other fieldtree crate to set a planner up; and the rand these planners
+// are generic over (a caller on another rand major version gets trait errors
+// without a hint otherwise: use `fieldtree_planners::rand`).
 pub use fieldtree_core::{
     Budget, Clock, CostSample, ParamError, PlanError, Planner, Problem, SearchStats, Solution, Tree,
 };
+pub use fieldtree_core::{RepulsionSource, RepulsiveField};
+pub use fieldtree_sampling::BiasKind;
 pub use guidance::{ApfGuidance, Fallback, Guidance, MoveBound, PassageGuard, Unguided};
 pub use informed::ProlateHyperspheroid;
 pub use nearest::NearestIndex;
+pub use rand;
 pub use rrt::{Rrt, RrtParams};
 pub use rrt_apf::{RrtApf, RrtApfParams};
 pub use rrt_connect::{RrtConnect, RrtConnectParams};

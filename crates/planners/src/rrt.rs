@@ -19,6 +19,22 @@ pub struct RrtParams {
 }
 
 impl RrtParams {
+    /// Table 1 (STEP_SIZE 0.5, GOAL_SAMPLE_RATE 0.15, GOAL_REGION 0.6) at
+    /// `unit` world lengths per paper unit: 100 for the paper's pixel maps
+    /// (docs/decisions.md, "Units").
+    ///
+    /// ```
+    /// let p = fieldtree_planners::RrtParams::table1(100.0);
+    /// assert_eq!((p.step, p.goal_region), (50.0, 60.0));
+    /// ```
+    pub fn table1(unit: f64) -> Self {
+        Self {
+            step: 0.5 * unit,
+            goal_sample_rate: 0.15,
+            goal_region: 0.6 * unit,
+        }
+    }
+
     /// Checks every field's range.
     ///
     /// # Errors

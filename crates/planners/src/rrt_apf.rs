@@ -2,7 +2,7 @@
 
 use fieldtree_core::{Budget, ParamError, PlanError, Planner, Problem, Solution};
 use fieldtree_core::{Clearance, MotionValidity, PointValidity, PotentialField};
-use fieldtree_core::{RepulsiveField, StateSpace};
+use fieldtree_core::{RepulsionSource, RepulsiveField, StateSpace};
 use fieldtree_core::{positive, probability};
 use fieldtree_sampling::BiasKind;
 use rand::Rng;
@@ -36,6 +36,36 @@ pub struct RrtApfParams {
 }
 
 impl RrtApfParams {
+    /// Table 1 at `unit` world lengths per paper unit (100 for the paper's
+    /// pixel maps), with the shipped scenarios' readings of what the paper
+    /// leaves open: Algorithm 3's normalised-step bias, repulsion from the
+    /// surface, `too_close` 0.25 and `max_push` 0.5 paper units, 2
+    /// re-selection attempts (docs/decisions.md).
+    ///
+    /// ```
+    /// use fieldtree_planners::{RrtApf, RrtApfParams};
+    /// let planner = RrtApf::new(RrtApfParams::table1(100.0)).unwrap();
+    /// assert_eq!(planner.params().repulsion.influence, 120.0);
+    /// ```
+    pub fn table1(unit: f64) -> Self {
+        Self {
+            step: 0.5 * unit,
+            goal_sample_rate: 0.15,
+            goal_region: 0.6 * unit,
+            bias: BiasKind::NormalizedStep,
+            k_att: 2.0,
+            repulsion: RepulsiveField {
+                source: RepulsionSource::Surface,
+                gain: 1.5,
+                influence: 1.2 * unit,
+                unit,
+            },
+            too_close: 0.25 * unit,
+            max_push: 0.5 * unit,
+            reselect_attempts: 2,
+        }
+    }
+
     /// Checks every field's range.
     ///
     /// # Errors

@@ -5,9 +5,8 @@
 
 use std::path::Path;
 
-use fieldtree_collision::{RepulsionSource, RepulsiveField, World2, WorldSpec2};
+use fieldtree_collision::{World2, WorldSpec2};
 use fieldtree_planners::{Rrt, RrtApf, RrtApfParams, RrtParams};
-use fieldtree_sampling::BiasKind;
 
 /// The `[world]` of `configs/<name>.toml`.
 pub fn config_world(name: &str) -> World2 {
@@ -20,35 +19,13 @@ pub fn config_world(name: &str) -> World2 {
     spec.build().unwrap()
 }
 
-/// RRT with Table 1: 50 px step, goal rate 0.15, 60 px goal region.
+/// RRT with Table 1 at 100 px per paper unit.
 pub fn table1_rrt() -> Rrt {
-    Rrt::new(RrtParams {
-        step: 50.0,
-        goal_sample_rate: 0.15,
-        goal_region: 60.0,
-    })
-    .unwrap()
+    Rrt::new(RrtParams::table1(100.0)).unwrap()
 }
 
-/// RRT+APF with Table 1 and the shipped scenarios' choices (normalised-step
-/// bias, surface repulsion, 25 px too close, 50 px pushes, 2 attempts), with
-/// the planners crate's default passage guard.
+/// RRT+APF with Table 1 at 100 px per paper unit and the shipped scenarios'
+/// choices, with the planners crate's default passage guard.
 pub fn table1_rrt_apf() -> RrtApf {
-    RrtApf::new(RrtApfParams {
-        step: 50.0,
-        goal_sample_rate: 0.15,
-        goal_region: 60.0,
-        bias: BiasKind::NormalizedStep,
-        k_att: 2.0,
-        repulsion: RepulsiveField {
-            source: RepulsionSource::Surface,
-            gain: 1.5,
-            influence: 120.0,
-            unit: 100.0,
-        },
-        too_close: 25.0,
-        max_push: 50.0,
-        reselect_attempts: 2,
-    })
-    .unwrap()
+    RrtApf::new(RrtApfParams::table1(100.0)).unwrap()
 }
