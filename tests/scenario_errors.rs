@@ -179,8 +179,8 @@ fn world_kinds() {
     );
 }
 
-/// An arm scenario: the robot file must exist, and until the arm checker
-/// lands the kind says it is not built.
+/// An arm scenario: its robot files must exist; start and goal are joint
+/// vectors checked against limits and obstacles.
 #[test]
 fn arm_worlds() {
     let arm = |robot: &str| {
@@ -210,6 +210,8 @@ inflection_min_turn_deg = 15.0
 [world]
 kind = "arm"
 robot = "{robot}"
+srdf = "../robots/no.srdf"
+bounds = {{ min = [-1.0, -1.0, -0.1], max = [1.0, 1.0, 1.0] }}
 "#
         )
     };
@@ -222,7 +224,7 @@ robot = "{robot}"
     );
     let e = error(&arm("../robots/jaka_c5.urdf"));
     assert!(
-        e.contains("world.kind = \"arm\"") && e.contains("not built yet"),
+        e.contains("world.srdf = \"../robots/no.srdf\": no such file"),
         "{e}"
     );
 }
@@ -403,4 +405,28 @@ fn timing_tables() {
         "sample_period = 0.001\nperiod = 1.0",
     ));
     assert!(e.contains("timing") && e.contains("period"), "{e}");
+}
+
+#[test]
+fn arm_start_and_goal_are_checked_by_joint_and_link() {
+    let c5 = std::fs::read_to_string(configs_dir().join("c5_two_barriers.toml")).unwrap();
+    let error = |text: &str| {
+        Scenario::from_toml(text, &configs_dir().join("c5_two_barriers.toml"))
+            .map(|_| ())
+            .unwrap_err()
+            .to_string()
+    };
+    let start = "start = [1.27, 1.12, -1.34, 0.88, 1.57, 0.0]";
+    let e = error(&c5.replace(start, "start = [1.27, 1.12, -1.34, 0.88, 1.57]"));
+    assert!(
+        e.contains("problem.start") && e.contains("expected 6 joint values, found 5"),
+        "{e}"
+    );
+    let e = error(&c5.replace(start, "start = [1.27, 5.0, -1.34, 0.88, 1.57, 0.0]"));
+    assert!(e.contains("problem.start") && e.contains("joint2"), "{e}");
+    // Stretched out over the table toward +x: into the barriers' row.
+    let e = error(&c5.replace(start, "start = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]"));
+    assert!(e.contains("problem.start") && e.contains("barrier"), "{e}");
+    let e = error(&c5.replace("[planners.rrt_apf]", "[timing]\nprofile = \"time_optimal\"\nshortcut_iterations = 0\nmax_deviation = 0.0\nsample_period = 0.001\n\n[planners.rrt_apf]"));
+    assert!(e.contains("timing") && e.contains("not built yet"), "{e}");
 }

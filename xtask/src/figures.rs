@@ -110,7 +110,7 @@ fn map_of<'a>(r: &'a ScenarioResults, variant: Option<&str>) -> Option<Map<'a>> 
             goal: *goal,
             unit: &case.spec.units.length,
         }),
-        BuiltWorld::Space { .. } => None,
+        BuiltWorld::Space { .. } | BuiltWorld::Arm { .. } => None,
     }
 }
 

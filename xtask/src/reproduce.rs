@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use clap::Args;
-use fieldtree::scenario::{BYTES_PER_RUN, Scenario, ScenarioResults, run_all, run_count};
+use fieldtree::scenario::{BYTES_PER_RUN, Registry, Scenario, ScenarioResults, run_all, run_count};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::output::{self, OutputSet};
@@ -130,7 +130,11 @@ pub fn run(options: &Options) -> Result<(), String> {
             .map_or(file.clone(), Path::to_path_buf);
         let loaded = std::fs::read_to_string(&file)
             .map_err(|e| format!("{}: cannot read: {e}", shown.display()))
-            .and_then(|text| Scenario::from_toml(&text, &shown).map_err(|e| e.to_string()));
+            .and_then(|text| {
+                let folder = file.parent().unwrap_or(Path::new("."));
+                Scenario::from_toml_in(&text, &shown, folder, &Registry::builtin())
+                    .map_err(|e| e.to_string())
+            });
         let s = match loaded {
             Ok(s) => s,
             Err(e) => {

@@ -714,15 +714,20 @@ impl<const N: usize> MotionValidity<N> for JointSpaceChecker<N> {
 }
 
 impl<const N: usize> Clearance<N> for JointSpaceChecker<N> {
-    /// Distance, metres, from the robot (every link, the base included) to
-    /// the nearest obstacle; 0 in contact. Self-contact is not clearance.
+    /// Distance, metres, from the links the joints move to the nearest
+    /// obstacle; 0 in contact. Self-contact is not clearance. The links fixed
+    /// to the base are left out: their distance is the same in every
+    /// configuration (the build refuses an obstacle touching them), so it
+    /// says nothing about one, and a base standing 2 mm above its table would
+    /// otherwise be every path's minimum clearance.
+    /// [`JointSpaceChecker::nearest_obstacle`] still names them.
     fn clearance(&self, q: &[f64; N]) -> f64 {
         let mut d = Distances::default();
         self.distances(q, &mut d);
         self.moving
             .iter()
             .map(|&s| d.obstacle[s])
-            .fold(self.base_clearance.0, f64::min)
+            .fold(f64::INFINITY, f64::min)
             .max(0.0)
     }
 
@@ -732,7 +737,7 @@ impl<const N: usize> Clearance<N> for JointSpaceChecker<N> {
     fn motion_clearance(&self, a: &[f64; N], b: &[f64; N]) -> f64 {
         let (rate, _) = self.motion_rates(a, b);
         let mut d = Distances::default();
-        let mut best = self.base_clearance.0;
+        let mut best = f64::INFINITY;
         let mut t = 0.0;
         for _ in 0..1_000_000 {
             let q: [f64; N] = std::array::from_fn(|i| a[i] + t * (b[i] - a[i]));

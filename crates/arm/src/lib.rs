@@ -44,10 +44,11 @@
 //!
 //! let up = [0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0];
 //! assert!(c5.point_valid(&up));
-//! // The base stands 2 mm above the table top: that is the nearest obstacle.
+//! // The base stands 2 mm above the table top: that is the nearest obstacle,
+//! // but clearance is of the links the joints move, which are farther.
 //! let nearest = c5.nearest_obstacle(&up).unwrap();
 //! assert_eq!((nearest.link.as_str(), nearest.obstacle.as_str()), ("base_link", "table"));
-//! assert!((c5.clearance(&up) - 0.002).abs() < 1e-9);
+//! assert!(c5.clearance(&up) > 0.01);
 //!
 //! // Stretched out along +x, the forearm is in the wall.
 //! let ahead = [0.0; 6];

@@ -5,8 +5,9 @@
 //! - **Schema and validation** ([`ScenarioFile`], [`Scenario::load`]): every
 //!   bad value is reported with the file, the field and the value.
 //! - **World kinds** ([`WorldKind`]): `plane` (the paper's 2-D maps), `space`
-//!   (a point in 3-D among boxes and convex hulls) and `arm` (a robot from
-//!   robots/; its checker is not built yet, and says so).
+//!   (a point in 3-D among boxes and convex hulls) and `arm` (a 6-joint robot
+//!   from robots/, URDF and SRDF, planning in joint space with
+//!   `fieldtree-arm`'s certified checker).
 //! - **A planner registry** ([`Registry`]): a scenario names planners, each
 //!   with its own `[planners.<name>]` table; a user crate registers its own
 //!   [`PlannerEntry`] without editing this crate.
@@ -43,7 +44,8 @@ pub use claims::{Claim, Metric, PaperRow, PaperSpec, Subject};
 pub use error::{FieldIssue, ScenarioError};
 pub use pipeline::{Pipeline, Profile, TimedMetrics};
 pub use registry::{
-    BuildContext, PlannerEntry, PointWorlds, Registry, ScenarioPlanner, SharedParams,
+    AnyWorld, ArmChecker, BuildContext, PlannerEntry, PointWorlds, Registry, ScenarioPlanner,
+    SharedParams,
 };
 pub use run::{BYTES_PER_RUN, PathMetrics, RunRecord, ScenarioResults, Trace, run_all, run_count};
 pub use scenario::{Case, PlannerSlot, Scenario};

@@ -2,6 +2,7 @@
 //! one from its `[planners.<name>]` table, and a user crate adds its own
 //! entries without editing this crate.
 
+use fieldtree_arm::JointSpaceChecker;
 use fieldtree_collision::{RepulsionSource, RepulsiveField, World2, World3};
 use fieldtree_core::{Budget, PlanError, Planner, Problem, Solution};
 use fieldtree_planners::{
@@ -37,6 +38,9 @@ pub struct SharedParams {
     pub influence: f64,
     /// World length of one paper unit.
     pub field_unit: f64,
+    /// Workspace length of one paper unit, for the field's distances
+    /// (`influence` is already in it); `field_unit` for a point robot.
+    pub workspace_unit: f64,
 }
 
 impl SharedParams {
@@ -46,7 +50,7 @@ impl SharedParams {
             source,
             gain: self.k_rep,
             influence: self.influence,
-            unit: self.field_unit,
+            unit: self.workspace_unit,
         }
     }
 }
@@ -116,6 +120,60 @@ pub trait ScenarioPlanner: Send + Sync {
         _budget: &Budget,
     ) -> Option<Result<Solution<3>, PlanError<3>>> {
         None
+    }
+
+    /// Plans in a 6-joint arm's joint space.
+    fn plan_arm(
+        &self,
+        _problem: &Problem<'_, 6, ArmChecker>,
+        _rng: &mut ChaCha8Rng,
+        _budget: &Budget,
+    ) -> Option<Result<Solution<6>, PlanError<6>>> {
+        None
+    }
+}
+
+/// The arm world's checker: the joint space of a 6-joint robot.
+pub type ArmChecker = JointSpaceChecker<6>;
+
+/// Adapts any [`Planner`] that plans in every world kind (every planner
+/// written generically over the core seams does) to [`ScenarioPlanner`].
+#[derive(Debug, Clone, Copy)]
+pub struct AnyWorld<P>(pub P);
+
+impl<P> ScenarioPlanner for AnyWorld<P>
+where
+    P: Planner<2, World2> + Planner<3, World3> + Planner<6, ArmChecker> + Send + Sync,
+{
+    fn supports(&self, _kind: WorldKind) -> bool {
+        true
+    }
+
+    fn plan_plane(
+        &self,
+        problem: &Problem<'_, 2, World2>,
+        rng: &mut ChaCha8Rng,
+        budget: &Budget,
+    ) -> Option<Result<Solution<2>, PlanError<2>>> {
+        Some(self.0.solve(problem, rng, budget))
+    }
+
+    fn plan_space(
+        &self,
+        problem: &Problem<'_, 3, World3>,
+        rng: &mut ChaCha8Rng,
+        budget: &Budget,
+    ) -> Option<Result<Solution<3>, PlanError<3>>> {
+        Some(self.0.solve(problem, rng, budget))
+    }
+
+    fn plan_arm(
+        &self,
+        problem: &Problem<'_, 6, ArmChecker>,
+        rng: &mut ChaCha8Rng,
+        budget: &Budget,
+    ) -> Option<Result<Solution<6>, PlanError<6>>> {
+        Some(self.0.solve(problem, rng, budget))
     }
 }
 
@@ -252,7 +310,7 @@ impl PlannerEntry for RrtEntry {
             goal_region: s.goal_region,
         })
         .map_err(internal)?;
-        Ok(Box::new(PointWorlds(rrt)))
+        Ok(Box::new(AnyWorld(rrt)))
     }
 }
 
@@ -315,7 +373,7 @@ impl RrtApfSpec {
     /// The paper's field as a guidance, lengths in world units, checked.
     fn guidance(&self, cx: &BuildContext<'_>) -> Result<ApfGuidance, FieldIssue> {
         let s = cx.shared;
-        let too_close = non_negative(&cx.field("too_close"), self.too_close)? * s.field_unit;
+        let too_close = non_negative(&cx.field("too_close"), self.too_close)? * s.workspace_unit;
         let max_push = positive(&cx.field("max_push"), self.max_push)? * s.field_unit;
         if self.reselect_attempts > MAX_RESELECT_ATTEMPTS {
             return Err(FieldIssue::value(
@@ -367,7 +425,7 @@ impl PlannerEntry for RrtApfEntry {
         })
         .map_err(internal)?
         .with_passage_guard(g.passage);
-        Ok(Box::new(PointWorlds(planner)))
+        Ok(Box::new(AnyWorld(planner)))
     }
 }
 
@@ -473,8 +531,8 @@ impl PlannerEntry for BeyondEntry {
                     goal_sample_rate,
                 };
                 Ok(match guidance {
-                    None => Box::new(PointWorlds(RrtConnect::new(params).map_err(internal)?)),
-                    Some(g) => Box::new(PointWorlds(
+                    None => Box::new(AnyWorld(RrtConnect::new(params).map_err(internal)?)),
+                    Some(g) => Box::new(AnyWorld(
                         RrtConnect::with_guidance(params, g).map_err(internal)?,
                     )),
                 })
@@ -501,15 +559,15 @@ impl PlannerEntry for BeyondEntry {
                 };
                 Ok(match (self.kind, guidance) {
                     (Beyond::Star, None) => {
-                        Box::new(PointWorlds(RrtStar::new(params).map_err(internal)?))
+                        Box::new(AnyWorld(RrtStar::new(params).map_err(internal)?))
                     }
-                    (Beyond::Star, Some(g)) => Box::new(PointWorlds(
+                    (Beyond::Star, Some(g)) => Box::new(AnyWorld(
                         RrtStar::with_guidance(params, g).map_err(internal)?,
                     )),
                     (_, None) => {
-                        Box::new(PointWorlds(InformedRrtStar::new(params).map_err(internal)?))
+                        Box::new(AnyWorld(InformedRrtStar::new(params).map_err(internal)?))
                     }
-                    (_, Some(g)) => Box::new(PointWorlds(
+                    (_, Some(g)) => Box::new(AnyWorld(
                         InformedRrtStar::with_guidance(params, g).map_err(internal)?,
                     )),
                 })
@@ -571,7 +629,7 @@ impl PlannerEntry for ApfEntry {
             stall_fraction,
         })
         .map_err(internal)?;
-        Ok(Box::new(PointWorlds(apf)))
+        Ok(Box::new(AnyWorld(apf)))
     }
 }
 

@@ -23,6 +23,8 @@ pub enum Trace {
     Plane(Result<Solution<2>, PlanError<2>>),
     /// A 3-D run.
     Space(Result<Solution<3>, PlanError<3>>),
+    /// A 6-joint arm's run.
+    Arm(Result<Solution<6>, PlanError<6>>),
 }
 
 /// The name of a [`PlanError`] variant, for data files and reports.
@@ -43,15 +45,17 @@ impl Trace {
         match self {
             Self::Plane(r) => r.is_ok(),
             Self::Space(r) => r.is_ok(),
+            Self::Arm(r) => r.is_ok(),
         }
     }
 
     /// `ok`, or the failure's name (`local_minimum`, `iterations_exhausted`, …).
     pub fn outcome_name(&self) -> &'static str {
         match self {
-            Self::Plane(Ok(_)) | Self::Space(Ok(_)) => "ok",
+            Self::Plane(Ok(_)) | Self::Space(Ok(_)) | Self::Arm(Ok(_)) => "ok",
             Self::Plane(Err(e)) => error_name(e),
             Self::Space(Err(e)) => error_name(e),
+            Self::Arm(Err(e)) => error_name(e),
         }
     }
 
@@ -60,8 +64,10 @@ impl Trace {
         match self {
             Self::Plane(Ok(s)) => Some(s.stats),
             Self::Space(Ok(s)) => Some(s.stats),
+            Self::Arm(Ok(s)) => Some(s.stats),
             Self::Plane(Err(e)) => e.stats().copied(),
             Self::Space(Err(e)) => e.stats().copied(),
+            Self::Arm(Err(e)) => e.stats().copied(),
         }
     }
 
@@ -70,6 +76,7 @@ impl Trace {
         match self {
             Self::Plane(Ok(s)) => Some(s.path.len()),
             Self::Space(Ok(s)) => Some(s.path.len()),
+            Self::Arm(Ok(s)) => Some(s.path.len()),
             _ => None,
         }
     }
@@ -78,7 +85,7 @@ impl Trace {
     pub fn plane(&self) -> Option<&Result<Solution<2>, PlanError<2>>> {
         match self {
             Self::Plane(r) => Some(r),
-            Self::Space(_) => None,
+            Self::Space(_) | Self::Arm(_) => None,
         }
     }
 }
@@ -206,6 +213,22 @@ impl Case {
                 );
                 let (i, s, m, r, t) = self.finish(result, started, world, seed);
                 (i, s, m, Trace::Space(r), t)
+            }
+            BuiltWorld::Arm {
+                checker,
+                start,
+                goal,
+            } => {
+                let result = slot
+                    .planner
+                    .plan_arm(
+                        &Problem::new(checker.as_ref(), *start, *goal),
+                        &mut rng,
+                        &self.budget,
+                    )
+                    .expect("planner support is checked when the scenario is loaded");
+                let (i, s, m, r, t) = self.finish(result, started, checker.as_ref(), seed);
+                (i, s, m, Trace::Arm(r), t)
             }
         };
         RunRecord {

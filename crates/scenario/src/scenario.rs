@@ -141,6 +141,23 @@ impl Scenario {
         file: &Path,
         registry: &Registry,
     ) -> Result<Self, ScenarioError> {
+        let folder = file.parent().unwrap_or(Path::new("."));
+        Self::from_toml_in(text, file, folder, registry)
+    }
+
+    /// As [`Scenario::from_toml_with`], with relative paths in the file (a
+    /// robot's URDF) resolved against `folder` rather than `file`'s folder:
+    /// for a caller that names the file in errors by a shorter path than the
+    /// one it was read from.
+    ///
+    /// # Errors
+    /// A [`ScenarioError`] naming the file, the field and the value.
+    pub fn from_toml_in(
+        text: &str,
+        file: &Path,
+        folder: &Path,
+        registry: &Registry,
+    ) -> Result<Self, ScenarioError> {
         let parse_error = |e: toml::de::Error| ScenarioError::Parse {
             file: file.to_path_buf(),
             table: None,
@@ -148,7 +165,7 @@ impl Scenario {
         };
         let spec: ScenarioFile = toml::from_str(text).map_err(parse_error)?;
         let doc: toml::Table = toml::from_str(text).map_err(parse_error)?;
-        let base = build_case(&spec, None, file, registry).map_err(|e| e.in_file(file))?;
+        let base = build_case(&spec, None, folder, registry).map_err(|e| e.in_file(file))?;
         check_planner_tables(&spec).map_err(|e| e.in_file(file))?;
         let mut cases = vec![base];
         for (i, variant) in spec.variants.iter().enumerate() {
@@ -189,7 +206,7 @@ impl Scenario {
                         message: e.message().trim_end().to_owned(),
                     })?;
             vspec.variants.clear();
-            let case = build_case(&vspec, Some(variant), file, registry).map_err(|e| {
+            let case = build_case(&vspec, Some(variant), folder, registry).map_err(|e| {
                 match e {
                     FieldIssue::Value {
                         field,
@@ -363,7 +380,7 @@ fn merge(
 fn build_case(
     spec: &ScenarioFile,
     variant: Option<&crate::schema::VariantSpec>,
-    file: &Path,
+    folder: &Path,
     registry: &Registry,
 ) -> Result<Case, FieldIssue> {
     let meta = &spec.scenario;
@@ -410,6 +427,10 @@ fn build_case(
         }
     };
     let unit = positive("units.field_unit", spec.units.field_unit)?;
+    let workspace_unit = match spec.units.workspace_unit {
+        Some(w) => positive("units.workspace_unit", w)?,
+        None => unit,
+    };
     let t1 = &spec.parameters;
     let step = positive("parameters.step_size", t1.step_size)? * unit;
     if t1.max_iter == 0 {
@@ -433,7 +454,7 @@ fn build_case(
     let goal_region = positive("parameters.goal_region", t1.goal_region)? * unit;
     let k_att = non_negative("parameters.k_att", t1.k_att)?;
     let k_rep = non_negative("parameters.k_rep", t1.k_rep)?;
-    let influence = positive("parameters.influence_dist", t1.influence_dist)? * unit;
+    let influence = positive("parameters.influence_dist", t1.influence_dist)? * workspace_unit;
     for (field, raw, scaled) in [
         ("parameters.step_size", t1.step_size, step),
         ("parameters.goal_region", t1.goal_region, goal_region),
@@ -451,7 +472,7 @@ fn build_case(
         "metrics.inflection_min_turn_deg",
         spec.metrics.inflection_min_turn_deg,
     )?;
-    let world = world::build(&spec.world, &spec.problem, file)?;
+    let world = world::build(&spec.world, &spec.problem, folder)?;
     let shared = SharedParams {
         step,
         max_iter: t1.max_iter,
@@ -461,6 +482,7 @@ fn build_case(
         k_rep,
         influence,
         field_unit: unit,
+        workspace_unit,
     };
     let empty = toml::Table::new();
     let mut planners = Vec::new();
@@ -497,6 +519,17 @@ fn build_case(
             let dimension = match &world {
                 BuiltWorld::Plane { .. } => 2,
                 BuiltWorld::Space { .. } => 3,
+                BuiltWorld::Arm { .. } => {
+                    // Timing's blend check needs a chord margin in metres
+                    // that covers the arc's deviation in radians: the arm's
+                    // lever arms, which the arm crate does not expose yet.
+                    return Err(FieldIssue::value(
+                        "timing",
+                        "(table)",
+                        "timing an arm's path is not built yet: the blend check needs the \
+                         arm's lever arms (the arm issue)",
+                    ));
+                }
             };
             Some(Pipeline::from_table(table, dimension, None)?)
         }

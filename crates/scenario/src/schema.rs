@@ -42,6 +42,11 @@ pub struct UnitsSpec {
     /// World length of one paper unit: Table 1's lengths and the field gains
     /// are read in paper units and multiplied by this.
     pub field_unit: f64,
+    /// Workspace length of one paper unit, for the distances the repulsive
+    /// field measures (INFLUENCE_DIST, `too_close`); absent: `field_unit`.
+    /// An arm plans in radians but its field measures metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub workspace_unit: Option<f64>,
 }
 
 /// `[problem]`: start and goal. Their length must match the world kind

@@ -3,7 +3,10 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use fieldtree_collision::{ObstacleSpec3, PointValidity, StateSpace, World2, World3, WorldSpec2};
+use fieldtree_arm::{JointSpaceChecker, RobotModel};
+use fieldtree_collision::{
+    BoundsSpec3, ObstacleSpec3, PointValidity, StateSpace, World2, World3, WorldSpec2,
+};
 use fieldtree_collision::{WorldError, WorldSpec3};
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
@@ -48,7 +51,17 @@ impl fmt::Display for WorldKind {
 pub struct ArmWorldSpec {
     /// The robot's URDF, relative to the scenario file's folder.
     pub robot: String,
-    /// Obstacles in the robot's base frame, metres.
+    /// Its SRDF (the link pairs whose contact is not checked), same folder rule.
+    pub srdf: String,
+    /// The chain's first link; absent: the URDF's root.
+    #[serde(default)]
+    pub base_link: Option<String>,
+    /// The chain's last link; absent: the URDF's only leaf.
+    #[serde(default)]
+    pub tip_link: Option<String>,
+    /// The workspace the obstacles live in, metres, base frame.
+    pub bounds: BoundsSpec3,
+    /// Obstacles in the robot's base frame, metres (the table among them).
     #[serde(default)]
     pub obstacles: Vec<ObstacleSpec3>,
 }
@@ -74,6 +87,15 @@ pub enum BuiltWorld {
         /// Goal.
         goal: [f64; 3],
     },
+    /// `kind = "arm"`: a 6-joint robot's joint space among obstacles.
+    Arm {
+        /// The joint-space checker (robot model and obstacles).
+        checker: Box<JointSpaceChecker<6>>,
+        /// Start configuration, radians.
+        start: [f64; 6],
+        /// Goal configuration, radians.
+        goal: [f64; 6],
+    },
 }
 
 impl BuiltWorld {
@@ -82,6 +104,7 @@ impl BuiltWorld {
         match self {
             Self::Plane { .. } => WorldKind::Plane,
             Self::Space { .. } => WorldKind::Space,
+            Self::Arm { .. } => WorldKind::Arm,
         }
     }
 }
@@ -100,12 +123,12 @@ fn world_issue(e: WorldError) -> FieldIssue {
     FieldIssue::value(e.field, e.value, e.reason)
 }
 
-/// Builds `[world]` and checks `[problem]` against it. `file` is the
-/// scenario's path, against whose folder a robot file is resolved.
+/// Builds `[world]` and checks `[problem]` against it. A robot's files are
+/// resolved against `folder` (the scenario file's).
 pub(crate) fn build(
     table: &toml::Table,
     problem: &ProblemSpec,
-    file: &Path,
+    folder: &Path,
 ) -> Result<BuiltWorld, FieldIssue> {
     let mut rest = table.clone();
     let kind = match rest.remove("kind") {
@@ -147,23 +170,89 @@ pub(crate) fn build(
         }
         WorldKind::Arm => {
             let spec: ArmWorldSpec = parse(&rest)?;
-            let folder = file.parent().unwrap_or(Path::new("."));
-            let robot: PathBuf = folder.join(&spec.robot);
-            if !robot.is_file() {
-                return Err(FieldIssue::value(
-                    "world.robot",
-                    format!("{:?}", spec.robot),
-                    format!("no such file ({})", robot.display()),
-                ));
+            let mut paths = [PathBuf::new(), PathBuf::new()];
+            for (k, (field, name)) in [("world.robot", &spec.robot), ("world.srdf", &spec.srdf)]
+                .into_iter()
+                .enumerate()
+            {
+                let path = folder.join(name);
+                if !path.is_file() {
+                    return Err(FieldIssue::value(
+                        field,
+                        format!("{name:?}"),
+                        format!("no such file ({})", path.display()),
+                    ));
+                }
+                paths[k] = path;
             }
-            Err(FieldIssue::value(
-                "world.kind",
-                "\"arm\"",
-                "the arm's joint-space checker is not built yet (issue 9); \
-                 plane and space worlds run",
-            ))
+            let model = RobotModel::from_files(
+                &paths[0],
+                &paths[1],
+                spec.base_link.as_deref(),
+                spec.tip_link.as_deref(),
+            )
+            .map_err(|e| {
+                FieldIssue::value("world.robot", format!("{:?}", spec.robot), e.to_string())
+            })?;
+            let obstacles = WorldSpec3 {
+                bounds: spec.bounds,
+                obstacles: spec.obstacles,
+            };
+            // Checks the obstacles' shapes first, so their errors name the field.
+            obstacles.build().map_err(world_issue)?;
+            let checker = JointSpaceChecker::<6>::new(model, &obstacles)
+                .map_err(|e| FieldIssue::value("world", "(robot and obstacles)", e.to_string()))?;
+            let (start, goal) = configurations(problem, &checker)?;
+            Ok(BuiltWorld::Arm {
+                checker: Box::new(checker),
+                start,
+                goal,
+            })
         }
     }
+}
+
+/// Start and goal of an arm: six finite joint values each, inside the
+/// joint limits and free of collision (the error names the joint and bound,
+/// or the link and what it touches).
+fn configurations(
+    problem: &ProblemSpec,
+    checker: &JointSpaceChecker<6>,
+) -> Result<([f64; 6], [f64; 6]), FieldIssue> {
+    if let Some(pose) = &problem.goal_pose {
+        return Err(FieldIssue::value(
+            "problem.goal_pose",
+            format!("{pose:?}"),
+            "a goal pose solved by IK is not built yet; give `problem.goal` as joint values",
+        ));
+    }
+    let Some(goal) = &problem.goal else {
+        return Err(FieldIssue::value(
+            "problem.goal",
+            "(missing)",
+            "give the goal's joint values",
+        ));
+    };
+    let mut out = [[0.0; 6]; 2];
+    for (k, (field, q)) in [("problem.start", &problem.start), ("problem.goal", goal)]
+        .into_iter()
+        .enumerate()
+    {
+        let value = format!("{q:?}");
+        if q.len() != 6 {
+            return Err(FieldIssue::value(
+                field,
+                value,
+                format!("expected 6 joint values, found {}", q.len()),
+            ));
+        }
+        let q: [f64; 6] = std::array::from_fn(|i| q[i]);
+        checker
+            .check_configuration(field, &q)
+            .map_err(|e| FieldIssue::value(field, &value, e.to_string()))?;
+        out[k] = q;
+    }
+    Ok((out[0], out[1]))
 }
 
 /// Start and goal of a point world: `N` finite coordinates each, in the
