@@ -6,8 +6,8 @@ use fieldtree::core::{
     Solution, StateSpace, Tree,
 };
 use fieldtree::scenario::{
-    BuildContext, FieldIssue, PlannerEntry, PointWorlds, Registry, Scenario, ScenarioPlanner,
-    Trace, run_all,
+    AnyWorld, BuildContext, FieldIssue, PlannerEntry, Registry, Scenario, ScenarioPlanner, Trace,
+    run_all,
 };
 use fieldtree_integration::{RawMap, configs_dir};
 use rand::Rng;
@@ -92,7 +92,7 @@ impl PlannerEntry for ShootingEntry {
 
     fn build(&self, cx: &BuildContext<'_>) -> Result<Box<dyn ScenarioPlanner>, FieldIssue> {
         let spec: ShootingSpec = cx.parse()?;
-        Ok(Box::new(PointWorlds(Shooting {
+        Ok(Box::new(AnyWorld(Shooting {
             straight_first: spec.straight_first,
         })))
     }

@@ -44,8 +44,7 @@ pub use claims::{Claim, Metric, PaperRow, PaperSpec, Subject};
 pub use error::{FieldIssue, ScenarioError};
 pub use pipeline::{Pipeline, Profile, TimedMetrics};
 pub use registry::{
-    AnyWorld, ArmChecker, BuildContext, PlannerEntry, PointWorlds, Registry, ScenarioPlanner,
-    SharedParams,
+    AnyWorld, ArmChecker, BuildContext, PlannerEntry, Registry, ScenarioPlanner, SharedParams,
 };
 pub use run::{BYTES_PER_RUN, PathMetrics, RunRecord, ScenarioResults, Trace, run_all, run_count};
 pub use scenario::{Case, PlannerSlot, Scenario};

@@ -177,38 +177,6 @@ where
     }
 }
 
-/// Adapts any [`Planner`] that plans in both point worlds (every planner
-/// written generically over the core seams does) to [`ScenarioPlanner`].
-#[derive(Debug, Clone, Copy)]
-pub struct PointWorlds<P>(pub P);
-
-impl<P> ScenarioPlanner for PointWorlds<P>
-where
-    P: Planner<2, World2> + Planner<3, World3> + Send + Sync,
-{
-    fn supports(&self, kind: WorldKind) -> bool {
-        matches!(kind, WorldKind::Plane | WorldKind::Space)
-    }
-
-    fn plan_plane(
-        &self,
-        problem: &Problem<'_, 2, World2>,
-        rng: &mut ChaCha8Rng,
-        budget: &Budget,
-    ) -> Option<Result<Solution<2>, PlanError<2>>> {
-        Some(self.0.solve(problem, rng, budget))
-    }
-
-    fn plan_space(
-        &self,
-        problem: &Problem<'_, 3, World3>,
-        rng: &mut ChaCha8Rng,
-        budget: &Budget,
-    ) -> Option<Result<Solution<3>, PlanError<3>>> {
-        Some(self.0.solve(problem, rng, budget))
-    }
-}
-
 /// One registry entry: a planner's name, its label, and how to build it.
 pub trait PlannerEntry: Send + Sync {
     /// The name scenario files use (`rrt_apf`).
