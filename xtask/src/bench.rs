@@ -9,10 +9,11 @@ use clap::Args;
 use crate::repo_root;
 
 /// The benchmark targets: (package, bench name).
-const BENCHES: [(&str, &str); 3] = [
+const BENCHES: [(&str, &str); 4] = [
     ("fieldtree-planners", "planners"),
     ("fieldtree-kinematics", "kinematics"),
     ("fieldtree-timing", "timing"),
+    ("fieldtree-arm", "arm"),
 ];
 
 /// Flags of `cargo xtask bench`.
