@@ -39,6 +39,60 @@ pub enum KinematicsError {
         /// The parser's message.
         message: String,
     },
+    /// The URDF nests elements deeper than the loader accepts; checked on the
+    /// raw text before urdf-rs, whose recursive parser overflows the stack.
+    #[error(
+        "URDF {source_name}: elements nested {depth} deep at line {line} (at most {max_depth} allowed)"
+    )]
+    NestingTooDeep {
+        /// The file path, or `<string>` for text.
+        source_name: String,
+        /// The depth reached when the scan stopped.
+        depth: usize,
+        /// The cap.
+        max_depth: usize,
+        /// The 1-based line of the element that went past the cap.
+        line: usize,
+    },
+    /// The document's root element is not `<robot>`.
+    #[error("URDF {source_name}: root element is <{found}> at line {line}, expected <robot>")]
+    UnexpectedRoot {
+        /// The file path, or `<string>` for text.
+        source_name: String,
+        /// The root element's name as written.
+        found: String,
+        /// Its 1-based line.
+        line: usize,
+    },
+    /// Two `<link>` or two `<joint>` elements share a name.
+    #[error("URDF {source_name}: two <{element}> elements are named {name}")]
+    DuplicateName {
+        /// The file path, or `<string>` for text.
+        source_name: String,
+        /// `link` or `joint`.
+        element: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// An explicit `<limit>` that leaves the joint no motion: a zero velocity
+    /// limit, or an empty position range on a revolute or prismatic joint.
+    #[error(
+        "URDF {source_name}: joint {joint} has <limit lower=\"{lower}\" upper=\"{upper}\" velocity=\"{velocity}\">: {reason}"
+    )]
+    DegenerateLimit {
+        /// The file path, or `<string>` for text.
+        source_name: String,
+        /// The joint.
+        joint: String,
+        /// `lower` as read.
+        lower: f64,
+        /// `upper` as read.
+        upper: f64,
+        /// `velocity` as read.
+        velocity: f64,
+        /// `zero velocity limit` or `empty range (lower == upper)`.
+        reason: &'static str,
+    },
     /// A joint names a parent or child link that the URDF does not define.
     #[error("joint {joint} names {role} link {link}, which is not defined")]
     MissingLink {
@@ -112,9 +166,7 @@ pub enum KinematicsError {
         mimicked: String,
     },
     /// A revolute or prismatic joint without a `<limit>` element.
-    #[error(
-        "joint {joint} of type {joint_type} has no <limit> (urdf-rs reports lower = upper = velocity = 0)"
-    )]
+    #[error("joint {joint} of type {joint_type} has no <limit> element")]
     MissingLimit {
         /// The joint.
         joint: String,

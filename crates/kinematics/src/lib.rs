@@ -57,3 +57,4 @@ pub use error::KinematicsError;
 pub use fieldtree_core::{JointLimit, JointLimits};
 pub use geometry::{CollisionGeometry, CollisionShape};
 pub use joint::{Joint, JointKind};
+pub use urdf::MAX_URDF_DEPTH;

@@ -4,7 +4,7 @@
 //! never handed to `urdf_rs::utils::expand_package_path`, which shells out to
 //! ROS and panics without it.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -120,7 +120,19 @@ fn load_convex_mesh(
     };
     let scene = mesh_loader::Loader::default()
         .load(&path)
-        .map_err(|e| mesh_error(e.to_string()))?;
+        .map_err(|e| {
+            // mesh-loader 0.1.13 forgets the `format!` on its unsupported-type
+            // messages and prints a literal `{path:?}`; say it ourselves (the
+            // variant carries the path).
+            if e.kind() == std::io::ErrorKind::Unsupported {
+                let extension = path.extension().map(|x| x.to_string_lossy().into_owned());
+                mesh_error(format!(
+                    "unsupported mesh type (extension {extension:?}; STL, COLLADA .dae and OBJ are read)"
+                ))
+            } else {
+                mesh_error(e.to_string())
+            }
+        })?;
     let points: Vec<parry3d_f64::math::Vector> = scene
         .meshes
         .iter()
@@ -190,6 +202,199 @@ fn collision_shapes(
         .collect()
 }
 
+/// Deepest element nesting accepted. URDF itself nests five levels
+/// (robot/link/collision/geometry/mesh) and vendor extensions such as
+/// `<gazebo><plugin>` a few more; urdf-rs builds its tree, converts versions
+/// and deserialises with recursion per level, so 16k levels overflow the
+/// stack and 200k hang. 64 keeps every real file loadable with a wide margin
+/// while keeping those recursions shallow on a 2 MiB test-thread stack.
+pub const MAX_URDF_DEPTH: usize = 64;
+
+/// What the linear pre-scan of the text learns before urdf-rs sees it.
+struct Outline {
+    /// Whether each direct `<joint>` child of the root, in document order
+    /// (the order urdf-rs keeps), has a direct `<limit>` child. urdf-rs fills
+    /// a missing `<limit>` with zeros, so only the text tells an absent limit
+    /// from an explicit all-zero one.
+    joint_has_limit: Vec<bool>,
+}
+
+fn line_of(text: &str, pos: usize) -> usize {
+    text.as_bytes()[..pos]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// A single linear pass over the tags: caps the nesting depth, checks the
+/// root element's name and records which joints carry a `<limit>`. Malformed
+/// markup that the scan cannot follow is left for urdf-rs to report.
+fn outline(text: &str, source_name: &str) -> Result<Outline, KinematicsError> {
+    let bytes = text.as_bytes();
+    let find_from = |from: usize, needle: &str| text[from..].find(needle).map(|i| from + i);
+    let mut outline = Outline {
+        joint_has_limit: Vec::new(),
+    };
+    let mut depth = 0usize;
+    let mut root_seen = false;
+    // Whether the open element at depth 2 (a child of the root) is a joint.
+    let mut in_joint = false;
+    let mut pos = 0;
+    while let Some(open) = find_from(pos, "<") {
+        let rest = &text[open..];
+        let skip_to = |needle: &str| find_from(open, needle).map(|i| i + needle.len());
+        let end = if rest.starts_with("<!--") {
+            skip_to("-->")
+        } else if rest.starts_with("<![CDATA[") {
+            skip_to("]]>")
+        } else if rest.starts_with("<?") {
+            skip_to("?>")
+        } else if rest.starts_with("<!") {
+            // A DOCTYPE may hold an internal subset in brackets with its own `>`.
+            let mut brackets = 0i32;
+            bytes[open..]
+                .iter()
+                .position(|&b| {
+                    match b {
+                        b'[' => brackets += 1,
+                        b']' => brackets -= 1,
+                        _ => {}
+                    }
+                    b == b'>' && brackets <= 0
+                })
+                .map(|i| open + i + 1)
+        } else if rest.starts_with("</") {
+            if depth == 2 {
+                in_joint = false;
+            }
+            depth = depth.saturating_sub(1);
+            skip_to(">")
+        } else {
+            let name_len = rest[1..]
+                .find(|c: char| c.is_whitespace() || c == '/' || c == '>')
+                .unwrap_or(rest.len() - 1);
+            let name = &rest[1..1 + name_len];
+            // `>` may appear inside quoted attribute values.
+            let mut quote = None;
+            let close = bytes[open..].iter().position(|&b| match quote {
+                Some(q) => {
+                    if b == q {
+                        quote = None;
+                    }
+                    false
+                }
+                None => {
+                    if b == b'"' || b == b'\'' {
+                        quote = Some(b);
+                    }
+                    b == b'>'
+                }
+            });
+            let Some(close) = close.map(|i| open + i) else {
+                break;
+            };
+            let self_closing = bytes[close - 1] == b'/';
+            let element_depth = depth + 1;
+            // A self-closing leaf opens no level the parsers recurse into.
+            if !self_closing && element_depth > MAX_URDF_DEPTH {
+                return Err(KinematicsError::NestingTooDeep {
+                    source_name: source_name.to_string(),
+                    depth: element_depth,
+                    max_depth: MAX_URDF_DEPTH,
+                    line: line_of(text, open),
+                });
+            }
+            match element_depth {
+                1 if !root_seen => {
+                    root_seen = true;
+                    if name != "robot" {
+                        return Err(KinematicsError::UnexpectedRoot {
+                            source_name: source_name.to_string(),
+                            found: name.to_string(),
+                            line: line_of(text, open),
+                        });
+                    }
+                }
+                2 => {
+                    in_joint = name == "joint" && !self_closing;
+                    if name == "joint" {
+                        outline.joint_has_limit.push(false);
+                    }
+                }
+                3 if in_joint && name == "limit" => {
+                    if let Some(last) = outline.joint_has_limit.last_mut() {
+                        *last = true;
+                    }
+                }
+                _ => {}
+            }
+            if !self_closing {
+                depth = element_depth;
+            }
+            Some(close + 1)
+        };
+        match end {
+            Some(end) => pos = end,
+            None => break,
+        }
+    }
+    Ok(outline)
+}
+
+/// Pre-scan, parse, and reject what urdf-rs accepts but a chain must not.
+fn load(
+    text: &str,
+    source_name: &str,
+    base_link: Option<&str>,
+    tip_link: Option<&str>,
+    asset_dir: Option<&Path>,
+) -> Result<Chain, KinematicsError> {
+    let outline = outline(text, source_name)?;
+    let robot = urdf_rs::read_from_string(text).map_err(|e| KinematicsError::UrdfParse {
+        source_name: source_name.to_string(),
+        message: e.to_string(),
+    })?;
+    let duplicate = |element: &'static str, names: Vec<&str>| {
+        let mut seen = HashSet::new();
+        match names.into_iter().find(|name| !seen.insert(*name)) {
+            Some(name) => Err(KinematicsError::DuplicateName {
+                source_name: source_name.to_string(),
+                element,
+                name: name.to_string(),
+            }),
+            None => Ok(()),
+        }
+    };
+    duplicate(
+        "link",
+        robot.links.iter().map(|l| l.name.as_str()).collect(),
+    )?;
+    duplicate(
+        "joint",
+        robot.joints.iter().map(|j| j.name.as_str()).collect(),
+    )?;
+    // Should the scan have lost count of joints (markup it cannot follow),
+    // fall back to urdf-rs's zeros as the sign of a missing `<limit>`.
+    let has_limit: Vec<bool> = if outline.joint_has_limit.len() == robot.joints.len() {
+        outline.joint_has_limit
+    } else {
+        robot
+            .joints
+            .iter()
+            .map(|j| !limit_is_all_zero(&j.limit))
+            .collect()
+    };
+    chain_from_robot(
+        &robot,
+        source_name,
+        &has_limit,
+        base_link,
+        tip_link,
+        asset_dir,
+    )
+}
+
 fn joint_type_name(t: &urdf_rs::JointType) -> &'static str {
     match t {
         urdf_rs::JointType::Revolute => "revolute",
@@ -202,18 +407,32 @@ fn joint_type_name(t: &urdf_rs::JointType) -> &'static str {
     }
 }
 
-/// urdf-rs fills a missing `<limit>` with lower = upper = velocity = 0.
-fn limit_is_absent(limit: &urdf_rs::JointLimit) -> bool {
+fn limit_is_all_zero(limit: &urdf_rs::JointLimit) -> bool {
     limit.lower == 0.0 && limit.upper == 0.0 && limit.velocity == 0.0
 }
 
-fn joint_limits(joint: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimit, KinematicsError> {
+fn joint_limits(
+    joint: &urdf_rs::Joint,
+    kind: JointKind,
+    has_limit: bool,
+    source_name: &str,
+) -> Result<JointLimit, KinematicsError> {
     let limit = &joint.limit;
-    let absent = limit_is_absent(limit);
+    let degenerate = |reason: &'static str| KinematicsError::DegenerateLimit {
+        source_name: source_name.to_string(),
+        joint: joint.name.clone(),
+        lower: limit.lower,
+        upper: limit.upper,
+        velocity: limit.velocity,
+        reason,
+    };
+    if has_limit && limit.velocity == 0.0 {
+        return Err(degenerate("zero velocity limit"));
+    }
     let (lower, upper) = match kind {
         JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
         JointKind::Revolute | JointKind::Prismatic => {
-            if absent {
+            if !has_limit {
                 return Err(KinematicsError::MissingLimit {
                     joint: joint.name.clone(),
                     joint_type: if kind == JointKind::Revolute {
@@ -223,13 +442,18 @@ fn joint_limits(joint: &urdf_rs::Joint, kind: JointKind) -> Result<JointLimit, K
                     },
                 });
             }
+            // A joint that cannot move belongs in the URDF as `fixed`; as a
+            // chain joint it would give samplers and IK a zero-width range.
+            if limit.lower == limit.upper {
+                return Err(degenerate("empty range (lower == upper)"));
+            }
             (limit.lower, limit.upper)
         }
     };
-    let velocity = if absent {
-        f64::INFINITY
-    } else {
+    let velocity = if has_limit {
         limit.velocity
+    } else {
+        f64::INFINITY
     };
     let limits = JointLimit {
         lower,
@@ -261,10 +485,12 @@ impl Chain {
     /// replaced by their convex hull.
     ///
     /// # Errors
-    /// A [`KinematicsError`] naming the link or joint: parse failure, missing
-    /// parent or child link, a link with two parents, a cycle, a branch, an
-    /// unsupported or mimic joint, a missing `<limit>`, a non-finite number,
-    /// a mesh that cannot be loaded.
+    /// A [`KinematicsError`] naming the link or joint: parse failure, nesting
+    /// deeper than [`MAX_URDF_DEPTH`], a root element other than `<robot>`,
+    /// two links or two joints of one name, missing parent or child link, a
+    /// link with two parents, a cycle, a branch, an unsupported or mimic
+    /// joint, a missing `<limit>`, an explicit `<limit>` with zero velocity or
+    /// an empty range, a non-finite number, a mesh that cannot be loaded.
     ///
     /// # Example
     /// ```
@@ -286,11 +512,7 @@ impl Chain {
         tip_link: Option<&str>,
         asset_dir: Option<&Path>,
     ) -> Result<Chain, KinematicsError> {
-        let robot = urdf_rs::read_from_string(urdf).map_err(|e| KinematicsError::UrdfParse {
-            source_name: "<string>".to_string(),
-            message: e.to_string(),
-        })?;
-        chain_from_robot(&robot, base_link, tip_link, asset_dir)
+        load(urdf, "<string>", base_link, tip_link, asset_dir)
     }
 
     /// Loads a chain from a URDF file; meshes resolve against the file's
@@ -319,16 +541,20 @@ impl Chain {
             source_name: path.display().to_string(),
             message: e.to_string(),
         })?;
-        let robot = urdf_rs::read_from_string(&text).map_err(|e| KinematicsError::UrdfParse {
-            source_name: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        chain_from_robot(&robot, base_link, tip_link, path.parent())
+        load(
+            &text,
+            &path.display().to_string(),
+            base_link,
+            tip_link,
+            path.parent(),
+        )
     }
 }
 
 fn chain_from_robot(
     robot: &urdf_rs::Robot,
+    source_name: &str,
+    has_limit: &[bool],
     base_link: Option<&str>,
     tip_link: Option<&str>,
     asset_dir: Option<&Path>,
@@ -503,7 +729,7 @@ fn chain_from_robot(
                         reason: "the axis must not be zero",
                     });
                 }
-                let limits = joint_limits(urdf_joint, kind)?;
+                let limits = joint_limits(urdf_joint, kind, has_limit[j], source_name)?;
                 joints.push(Joint {
                     name: urdf_joint.name.clone(),
                     kind,

@@ -1,7 +1,11 @@
 //! Broken URDF text never panics: every mutation of the C5 file either
-//! loads or returns a typed error.
+//! loads or returns a typed error, and what urdf-rs accepts silently
+//! (duplicate names, a wrong root, all-zero limits) or cannot survive (deep
+//! nesting) is a typed error naming the source, the element and the value.
 
-use fieldtree_kinematics::{Chain, jaka_c5};
+use std::time::{Duration, Instant};
+
+use fieldtree_kinematics::{Chain, KinematicsError, MAX_URDF_DEPTH, jaka_c5};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -80,4 +84,233 @@ fn mutated_c5_urdf_never_panics() {
     }
     println!("mutated URDFs: {loaded} loaded, {rejected} rejected with a typed error, 0 panics");
     assert!(rejected > 0 && loaded + rejected == 600);
+}
+
+fn load_error(urdf: &str) -> KinematicsError {
+    match Chain::from_urdf_str(urdf, None, None, None) {
+        Ok(chain) => panic!("loaded {} joints from:\n{urdf}", chain.dof()),
+        Err(error) => error,
+    }
+}
+
+const BOX: &str = r#"<collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>"#;
+
+#[test]
+fn duplicate_link_name_is_an_error() {
+    let urdf = format!(
+        r#"<robot name="r"><link name="base"/><link name="arm">{BOX}</link><link name="arm">{BOX}</link>
+        <joint name="j" type="fixed"><parent link="base"/><child link="arm"/></joint></robot>"#
+    );
+    let error = load_error(&urdf);
+    assert_eq!(
+        error,
+        KinematicsError::DuplicateName {
+            source_name: "<string>".to_string(),
+            element: "link",
+            name: "arm".to_string(),
+        }
+    );
+    assert_eq!(
+        error.to_string(),
+        "URDF <string>: two <link> elements are named arm"
+    );
+}
+
+#[test]
+fn duplicate_joint_name_is_an_error_naming_the_file() {
+    let urdf = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+      <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>
+      <joint name="j" type="fixed"><parent link="b"/><child link="c"/></joint></robot>"#;
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("duplicate_joint.urdf");
+    std::fs::write(&path, urdf).unwrap();
+    let error = Chain::from_urdf_file(&path, None, None).unwrap_err();
+    assert_eq!(
+        error,
+        KinematicsError::DuplicateName {
+            source_name: path.display().to_string(),
+            element: "joint",
+            name: "j".to_string(),
+        }
+    );
+    let message = error.to_string();
+    assert!(message.contains(&path.display().to_string()) && message.contains("<joint>"));
+}
+
+#[test]
+fn misspelt_root_element_is_an_error() {
+    let urdf = "<?xml version=\"1.0\"?>\n<!-- <robot> in a comment is not the root -->\n<robt name=\"x\"><link name=\"a\"/></robt>";
+    let error = load_error(urdf);
+    assert_eq!(
+        error,
+        KinematicsError::UnexpectedRoot {
+            source_name: "<string>".to_string(),
+            found: "robt".to_string(),
+            line: 3,
+        }
+    );
+    assert!(error.to_string().contains("<robt> at line 3"), "{error}");
+}
+
+/// `levels` nested `<a>` elements inside the root, one per line.
+fn nested(levels: usize) -> String {
+    let mut urdf = String::with_capacity(8 * levels + 64);
+    urdf.push_str("<robot name=\"r\"><link name=\"a\"/>\n");
+    for _ in 0..levels {
+        urdf.push_str("<a>\n");
+    }
+    for _ in 0..levels {
+        urdf.push_str("</a>");
+    }
+    urdf.push_str("</robot>");
+    urdf
+}
+
+#[test]
+fn deep_nesting_is_an_error_before_the_parser_recurses() {
+    // 16k levels used to overflow the stack, 200k to hang.
+    for levels in [16_000, 200_000] {
+        let urdf = nested(levels);
+        let start = Instant::now();
+        let error = load_error(&urdf);
+        let elapsed = start.elapsed();
+        assert!(
+            elapsed < Duration::from_millis(200),
+            "{levels} levels took {elapsed:?}"
+        );
+        // The root is level 1 and the first `<a>` sits on line 2, so the
+        // element past the cap is the cap-th `<a>`, on line cap + 1.
+        assert_eq!(
+            error,
+            KinematicsError::NestingTooDeep {
+                source_name: "<string>".to_string(),
+                depth: MAX_URDF_DEPTH + 1,
+                max_depth: MAX_URDF_DEPTH,
+                line: MAX_URDF_DEPTH + 1,
+            }
+        );
+        let message = error.to_string();
+        assert!(
+            message.contains(&format!("nested {} deep", MAX_URDF_DEPTH + 1))
+                && message.contains(&format!("line {}", MAX_URDF_DEPTH + 1)),
+            "{message}"
+        );
+    }
+}
+
+#[test]
+fn nesting_up_to_the_cap_loads_and_comments_declarations_and_leaves_do_not_count() {
+    // Root, then MAX_URDF_DEPTH - 1 nested `<gazebo>`-like levels: exactly the cap.
+    let inner = MAX_URDF_DEPTH - 1;
+    let mut urdf = String::from("<?xml version=\"1.0\"?><robot name=\"r\"><link name=\"a\"/>");
+    for _ in 0..inner {
+        urdf.push_str("<g note=\"1 > 0\">");
+    }
+    urdf.push_str("<leaf/><!-- <a><a><a><a> --><?pi <a><a>?><leaf />");
+    for _ in 0..inner {
+        urdf.push_str("</g>");
+    }
+    urdf.push_str("</robot>");
+    let chain = Chain::from_urdf_str(&urdf, None, None, None).unwrap();
+    assert_eq!(chain.dof(), 0);
+    assert_eq!(chain.links()[0].name, "a");
+    // One level more is refused.
+    let deeper = urdf
+        .replacen("<g note", "<g><g note", 1)
+        .replacen("</g>", "</g></g>", 1);
+    assert!(matches!(
+        load_error(&deeper),
+        KinematicsError::NestingTooDeep { depth, .. } if depth == MAX_URDF_DEPTH + 1
+    ));
+}
+
+fn one_joint(joint_type: &str, limit: &str) -> String {
+    format!(
+        r#"<robot name="r"><link name="p"/><link name="c"/>
+        <joint name="j" type="{joint_type}"><parent link="p"/><child link="c"/><axis xyz="0 0 1"/>{limit}</joint></robot>"#
+    )
+}
+
+#[test]
+fn explicit_all_zero_limit_is_a_zero_velocity_limit_not_a_missing_one() {
+    let urdf = one_joint(
+        "revolute",
+        r#"<limit lower="0" upper="0" velocity="0" effort="0"/>"#,
+    );
+    let error = load_error(&urdf);
+    assert_eq!(
+        error,
+        KinematicsError::DegenerateLimit {
+            source_name: "<string>".to_string(),
+            joint: "j".to_string(),
+            lower: 0.0,
+            upper: 0.0,
+            velocity: 0.0,
+            reason: "zero velocity limit",
+        }
+    );
+    assert_eq!(
+        error.to_string(),
+        r#"URDF <string>: joint j has <limit lower="0" upper="0" velocity="0">: zero velocity limit"#
+    );
+    // The same joint without the element is still a missing limit.
+    assert_eq!(
+        load_error(&one_joint("revolute", "")),
+        KinematicsError::MissingLimit {
+            joint: "j".to_string(),
+            joint_type: "revolute",
+        }
+    );
+}
+
+#[test]
+fn explicit_empty_range_and_zero_velocity_on_continuous_are_errors() {
+    let empty = one_joint(
+        "prismatic",
+        r#"<limit lower="0.5" upper="0.5" velocity="1" effort="1"/>"#,
+    );
+    let error = load_error(&empty);
+    assert!(
+        matches!(&error, KinematicsError::DegenerateLimit { joint, lower, upper, velocity, reason: "empty range (lower == upper)", .. }
+            if joint == "j" && *lower == 0.5 && *upper == 0.5 && *velocity == 1.0),
+        "{error:?}"
+    );
+    assert!(
+        error.to_string().contains(r#"lower="0.5" upper="0.5""#),
+        "{error}"
+    );
+
+    let stopped = one_joint("continuous", r#"<limit effort="1" velocity="0"/>"#);
+    assert!(matches!(
+        load_error(&stopped),
+        KinematicsError::DegenerateLimit { reason: "zero velocity limit", velocity, .. } if velocity == 0.0
+    ));
+    // A continuous joint without `<limit>` has no speed limit.
+    let free = Chain::from_urdf_str(&one_joint("continuous", ""), None, None, None).unwrap();
+    assert_eq!(free.joints()[0].limits.velocity, f64::INFINITY);
+}
+
+#[test]
+fn unknown_mesh_type_names_the_path() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("unknown_mesh");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("part.xyz"), "not a mesh").unwrap();
+    let urdf = r#"<robot name="r"><link name="a"><collision><geometry><mesh filename="part.xyz"/></geometry></collision></link></robot>"#;
+    let error = Chain::from_urdf_str(urdf, None, None, Some(&dir)).unwrap_err();
+    let path = dir.join("part.xyz");
+    match &error {
+        KinematicsError::Mesh {
+            link,
+            path: at,
+            message,
+        } => {
+            assert_eq!((link.as_str(), at), ("a", &path));
+            assert!(message.contains("\"xyz\""), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let message = error.to_string();
+    assert!(
+        message.contains(&path.display().to_string()) && !message.contains("{path"),
+        "{message}"
+    );
 }
