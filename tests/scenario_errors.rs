@@ -121,14 +121,25 @@ fn a_variant_overriding_a_field_that_does_not_exist() {
             "[variants.override.planners.apf]\nrepulsion = \"centre\"",
             "[variants.override.planners.apf]\nrepulsoin = \"centre\"",
         ),
-        &[
-            "variants[1].override.planners.apf.repulsoin",
-            "no such field",
-        ],
+        &["].override.planners.apf.repulsoin", "no such field"],
     );
     expect(
         &env_a().replace("name = \"paper_literal\"", "name = \"../evil\""),
-        &["variants[1].name", "identifier"],
+        &["].name = \"../evil\"", "identifier"],
+    );
+}
+
+#[test]
+fn a_variant_may_bring_its_own_planner_table_but_not_a_misspelt_one() {
+    let scenario = Scenario::from_toml(&env_a(), Path::new("configs/env_a.toml")).unwrap();
+    let beyond = scenario.case(Some("beyond_paper")).unwrap();
+    assert_eq!(beyond.planners.len(), 3);
+    expect(
+        &env_a().replace(
+            "[variants.override.planners.rrt_star]\nrewire_factor = 1.1 ",
+            "[variants.override.planners.rrt_star]\nrewire_factr = 1.1 ",
+        ),
+        &["planners.rrt_star", "rewire_factr"],
     );
 }
 

@@ -83,15 +83,15 @@ fn the_same_seeds_give_the_same_report_and_data() {
     let timings = std::fs::read_to_string(a.join("data/timings.csv")).unwrap();
     assert_eq!(
         timings.lines().count(),
-        5 * (3 + 6 + 6 + 6 + 3) + 1,
+        5 * (3 + 9 + 9 + 6 + 3) + 1,
         "one timing per run"
     );
     let csv = std::fs::read_to_string(a.join("data/runs.csv")).unwrap();
     // 5 quick runs x subjects, plus the header. Subjects: c5_two_barriers 2
     // + 1 (passage_guard); env_a and env_b 3 base planners + 1
-    // (passage_guard) + 2 (paper_literal) each; narrow_passage 4 + 1 + 1;
-    // space_two_barriers 3.
-    assert_eq!(csv.lines().count(), 5 * (3 + 6 + 6 + 6 + 3) + 1);
+    // (passage_guard) + 3 (beyond_paper) + 2 (paper_literal) each;
+    // narrow_passage 4 + 1 + 1; space_two_barriers 3.
+    assert_eq!(csv.lines().count(), 5 * (3 + 9 + 9 + 6 + 3) + 1);
     for dir in [a, b] {
         let _ = std::fs::remove_dir_all(dir);
     }

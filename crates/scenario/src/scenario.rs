@@ -349,6 +349,12 @@ fn merge(
     for (key, value) in over {
         let path = format!("{at}.{key}");
         let Some(existing) = base.get(key) else {
+            // A variant may bring a planner the base does not run, with
+            // its own table; anywhere else a new key is a typo.
+            if at.ends_with(".override.planners") && value.is_table() {
+                target.insert(key.clone(), value.clone());
+                continue;
+            }
             return Err(FieldIssue::value(
                 path,
                 value,

@@ -107,8 +107,9 @@ pub struct MetricsSpec {
 ///
 /// `override` is a partial copy of the file's own tables; each key in it
 /// must already exist in the base file (a typo is an error, not a silently
-/// added field). Tables merge key by key; any other value (including an
-/// array such as `world.obstacles`) replaces the base's.
+/// added field), except a new `[planners.<name>]` table for a planner the
+/// variant adds to `scenario.planners`. Tables merge key by key; any other
+/// value (including an array such as `world.obstacles`) replaces the base's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VariantSpec {
