@@ -2,12 +2,13 @@
 
 use fieldtree_core::{Budget, ParamError, PlanError, Planner, Problem, Solution};
 use fieldtree_core::{Clearance, MotionValidity, PointValidity, PotentialField};
-use fieldtree_core::{RepulsionSource, RepulsiveField, StateSpace};
+use fieldtree_core::{RepulsiveField, StateSpace};
 use fieldtree_core::{positive, probability};
 use fieldtree_sampling::BiasKind;
 use rand::Rng;
 
 use crate::guidance::{ApfGuidance, PassageGuard};
+use crate::rrt::RrtParams;
 use crate::tree_search::Growth;
 
 /// Parameters of [`RrtApf`], in world units except the gains (field units).
@@ -48,21 +49,23 @@ impl RrtApfParams {
     /// assert_eq!(planner.params().repulsion.influence, 120.0);
     /// ```
     pub fn table1(unit: f64) -> Self {
+        Self::from_parts(RrtParams::table1(unit), &ApfGuidance::table1(unit))
+    }
+
+    /// RRT's parameters and the field's, as one set: the inverse of
+    /// [`RrtApfParams::guidance`] (the guard is not part of the parameters;
+    /// give it with [`RrtApf::with_passage_guard`]).
+    pub fn from_parts(rrt: RrtParams, field: &ApfGuidance) -> Self {
         Self {
-            step: 0.5 * unit,
-            goal_sample_rate: 0.15,
-            goal_region: 0.6 * unit,
-            bias: BiasKind::NormalizedStep,
-            k_att: 2.0,
-            repulsion: RepulsiveField {
-                source: RepulsionSource::Surface,
-                gain: 1.5,
-                influence: 1.2 * unit,
-                unit,
-            },
-            too_close: 0.25 * unit,
-            max_push: 0.5 * unit,
-            reselect_attempts: 2,
+            step: rrt.step,
+            goal_sample_rate: rrt.goal_sample_rate,
+            goal_region: rrt.goal_region,
+            bias: field.bias,
+            k_att: field.k_att,
+            repulsion: field.repulsion,
+            too_close: field.too_close,
+            max_push: field.max_push,
+            reselect_attempts: field.reselect_attempts,
         }
     }
 

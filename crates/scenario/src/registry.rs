@@ -44,6 +44,15 @@ pub struct SharedParams {
 }
 
 impl SharedParams {
+    /// Algorithm 1's parameters: Table 1's step, goal rate and goal region.
+    pub fn rrt(&self) -> RrtParams {
+        RrtParams {
+            step: self.step,
+            goal_sample_rate: self.goal_sample_rate,
+            goal_region: self.goal_region,
+        }
+    }
+
     /// The repulsive field of these parameters, measured from `source`.
     pub fn field(&self, source: RepulsionSource) -> RepulsiveField {
         RepulsiveField {
@@ -271,13 +280,7 @@ impl PlannerEntry for RrtEntry {
 
     fn build(&self, cx: &BuildContext<'_>) -> Result<Box<dyn ScenarioPlanner>, FieldIssue> {
         let RrtSpec {} = cx.parse()?;
-        let s = cx.shared;
-        let rrt = Rrt::new(RrtParams {
-            step: s.step,
-            goal_sample_rate: s.goal_sample_rate,
-            goal_region: s.goal_region,
-        })
-        .map_err(internal)?;
+        let rrt = Rrt::new(cx.shared.rrt()).map_err(internal)?;
         Ok(Box::new(AnyWorld(rrt)))
     }
 }
@@ -379,20 +382,9 @@ impl PlannerEntry for RrtApfEntry {
     fn build(&self, cx: &BuildContext<'_>) -> Result<Box<dyn ScenarioPlanner>, FieldIssue> {
         let spec: RrtApfSpec = cx.parse()?;
         let g = spec.guidance(cx)?;
-        let s = cx.shared;
-        let planner = RrtApf::new(RrtApfParams {
-            step: s.step,
-            goal_sample_rate: s.goal_sample_rate,
-            goal_region: s.goal_region,
-            bias: g.bias,
-            k_att: g.k_att,
-            repulsion: g.repulsion,
-            too_close: g.too_close,
-            max_push: g.max_push,
-            reselect_attempts: g.reselect_attempts,
-        })
-        .map_err(internal)?
-        .with_passage_guard(g.passage);
+        let planner = RrtApf::new(RrtApfParams::from_parts(cx.shared.rrt(), &g))
+            .map_err(internal)?
+            .with_passage_guard(g.passage);
         Ok(Box::new(AnyWorld(planner)))
     }
 }

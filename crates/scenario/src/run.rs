@@ -3,8 +3,7 @@
 
 use std::time::Instant;
 
-use fieldtree_collision::{World2, World3};
-use fieldtree_core::{Budget, PlanError, Problem, SearchStats, Solution};
+use fieldtree_core::{PlanError, Problem, SearchStats, Solution};
 use fieldtree_planners::metrics;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -12,7 +11,6 @@ use rayon::prelude::*;
 
 use crate::claims::{Metric, Subject};
 use crate::pipeline::TimedMetrics;
-use crate::registry::ScenarioPlanner;
 use crate::scenario::{Case, Scenario};
 use crate::world::BuiltWorld;
 
@@ -183,6 +181,9 @@ fn measure<const N: usize, W: fieldtree_core::Clearance<N>>(
     }
 }
 
+/// Why a case's planner always answers for its world kind.
+const SUPPORTED: &str = "planner support is checked when the scenario is loaded";
+
 impl Case {
     /// Runs `planner` once with `ChaCha8Rng::seed_from_u64(seed)` and measures its path.
     pub fn run(&self, planner: usize, seed: u64) -> RunRecord {
@@ -191,26 +192,18 @@ impl Case {
         let started = Instant::now();
         let (iterations, seconds, metrics, trace, timed) = match &self.world {
             BuiltWorld::Plane { world, start, goal } => {
-                let result = solve_plane(
-                    slot.planner.as_ref(),
-                    world,
-                    *start,
-                    *goal,
-                    &mut rng,
-                    &self.budget,
-                );
+                let result = slot
+                    .planner
+                    .plan_plane(&Problem::new(world, *start, *goal), &mut rng, &self.budget)
+                    .expect(SUPPORTED);
                 let (i, s, m, r, t) = self.finish(result, started, world, seed);
                 (i, s, m, Trace::Plane(r), t)
             }
             BuiltWorld::Space { world, start, goal } => {
-                let result = solve_space(
-                    slot.planner.as_ref(),
-                    world,
-                    *start,
-                    *goal,
-                    &mut rng,
-                    &self.budget,
-                );
+                let result = slot
+                    .planner
+                    .plan_space(&Problem::new(world, *start, *goal), &mut rng, &self.budget)
+                    .expect(SUPPORTED);
                 let (i, s, m, r, t) = self.finish(result, started, world, seed);
                 (i, s, m, Trace::Space(r), t)
             }
@@ -226,7 +219,7 @@ impl Case {
                         &mut rng,
                         &self.budget,
                     )
-                    .expect("planner support is checked when the scenario is loaded");
+                    .expect(SUPPORTED);
                 let (i, s, m, r, t) = self.finish(result, started, checker.as_ref(), seed);
                 (i, s, m, Trace::Arm(r), t)
             }
@@ -296,32 +289,6 @@ impl Case {
                 .map_err(|e| e.to_string()),
         )
     }
-}
-
-fn solve_plane(
-    planner: &dyn ScenarioPlanner,
-    world: &World2,
-    start: [f64; 2],
-    goal: [f64; 2],
-    rng: &mut ChaCha8Rng,
-    budget: &Budget,
-) -> Result<Solution<2>, PlanError<2>> {
-    planner
-        .plan_plane(&Problem::new(world, start, goal), rng, budget)
-        .expect("planner support is checked when the scenario is loaded")
-}
-
-fn solve_space(
-    planner: &dyn ScenarioPlanner,
-    world: &World3,
-    start: [f64; 3],
-    goal: [f64; 3],
-    rng: &mut ChaCha8Rng,
-    budget: &Budget,
-) -> Result<Solution<3>, PlanError<3>> {
-    planner
-        .plan_space(&Problem::new(world, start, goal), rng, budget)
-        .expect("planner support is checked when the scenario is loaded")
 }
 
 /// A scenario and its runs, ordered by case (base first), then planner (as
