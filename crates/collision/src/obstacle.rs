@@ -38,12 +38,8 @@ pub(crate) fn box_distance_squared<const N: usize>(b: &Bounds<N>, p: &[f64; N]) 
         .sum()
 }
 
-/// Whether the boxes of a segment and an obstacle overlap.
+/// Whether box `b` meets the box from `lo` to `hi` (boundaries included).
 #[inline]
-pub(crate) fn segment_box_overlaps<const N: usize>(
-    b: &Bounds<N>,
-    a: &[f64; N],
-    c: &[f64; N],
-) -> bool {
-    (0..N).all(|i| a[i].min(c[i]) <= b.upper[i] && a[i].max(c[i]) >= b.lower[i])
+pub(crate) fn boxes_meet<const N: usize>(b: &Bounds<N>, lo: &[f64; N], hi: &[f64; N]) -> bool {
+    (0..N).all(|i| lo[i] <= b.upper[i] && hi[i] >= b.lower[i])
 }

@@ -6,7 +6,7 @@ use fieldtree_core::{
 };
 
 use crate::convex3::Convex3;
-use crate::obstacle::{ConvexObstacle, box_distance_squared, segment_box_overlaps};
+use crate::obstacle::{ConvexObstacle, box_distance_squared, boxes_meet};
 use crate::polygon2::Polygon2;
 
 /// Bounds and the obstacles inside them.
@@ -187,11 +187,21 @@ impl<const N: usize, O: ConvexObstacle<N>> MotionValidity<N> for World<N, O> {
         if !(self.bounds.contains(a) && self.bounds.contains(b)) {
             return false;
         }
+        // The segment's own box once, with plain comparisons (no NaN reaches
+        // here: the bounds refuse it), not `f64::min`'s NaN handling per
+        // obstacle.
+        let mut lo = *a;
+        let mut hi = *b;
+        for i in 0..N {
+            if b[i] < a[i] {
+                (lo[i], hi[i]) = (b[i], a[i]);
+            }
+        }
         !self
             .boxes
             .iter()
             .zip(&self.obstacles)
-            .any(|(bx, o)| segment_box_overlaps(bx, a, b) && o.intersects_segment(a, b))
+            .any(|(bx, o)| boxes_meet(bx, &lo, &hi) && o.intersects_segment(a, b))
     }
 
     fn motion_check(&self) -> MotionCheck {

@@ -16,20 +16,21 @@ use kiddo::{MutableKdTree, SquaredEuclidean};
 /// pushed onto a wall of the bounds do). Such points stay in the scanned
 /// list, which every query also scans, so no node is ever lost.
 pub struct NearestIndex<const N: usize> {
-    tree: MutableKdTree<f64, N>,
+    /// The k-d tree, made when the index reaches [`NearestIndex::SCAN_LIMIT`]
+    /// (an empty kiddo tree allocates, and most solves on the paper's maps
+    /// end before they need one).
+    tree: Option<MutableKdTree<f64, N>>,
     /// Every node while the index is small; afterwards the nodes the k-d
     /// tree refused.
     scanned: Vec<([f64; N], usize)>,
-    /// Whether the index has reached [`NearestIndex::SCAN_LIMIT`] (nodes go to the tree).
-    in_tree: bool,
 }
 
 impl<const N: usize> Default for NearestIndex<N> {
     fn default() -> Self {
         Self {
-            tree: MutableKdTree::default(),
-            scanned: Vec::new(),
-            in_tree: false,
+            tree: None,
+            // Every node passes through the list until the limit.
+            scanned: Vec::with_capacity(Self::SCAN_LIMIT),
         }
     }
 }
@@ -47,20 +48,26 @@ impl<const N: usize> NearestIndex<N> {
     #[inline]
     pub fn insert(&mut self, q: &[f64; N], id: usize) -> Result<(), String> {
         let item = u32::try_from(id).map_err(|_| format!("node index {id} exceeds u32"))?;
-        if !self.in_tree {
-            self.scanned.push((*q, id));
-            if self.scanned.len() >= Self::SCAN_LIMIT {
-                self.in_tree = true;
-                let all = std::mem::take(&mut self.scanned);
-                for (p, id) in all {
-                    // Ids below the limit fit u32.
-                    if self.tree.add(&p, id as u32).is_err() {
-                        self.scanned.push((p, id));
+        match &mut self.tree {
+            None => {
+                self.scanned.push((*q, id));
+                if self.scanned.len() >= Self::SCAN_LIMIT {
+                    let mut tree = MutableKdTree::default();
+                    let all = std::mem::take(&mut self.scanned);
+                    for (p, id) in all {
+                        // Ids below the limit fit u32.
+                        if tree.add(&p, id as u32).is_err() {
+                            self.scanned.push((p, id));
+                        }
                     }
+                    self.tree = Some(tree);
                 }
             }
-        } else if self.tree.add(q, item).is_err() {
-            self.scanned.push((*q, id));
+            Some(tree) => {
+                if tree.add(q, item).is_err() {
+                    self.scanned.push((*q, id));
+                }
+            }
         }
         Ok(())
     }
@@ -69,9 +76,8 @@ impl<const N: usize> NearestIndex<N> {
     /// Ties go to the k-d tree's answer, then to the earliest scanned node.
     #[inline]
     pub fn nearest(&self, q: &[f64; N]) -> Option<(usize, f64)> {
-        let best = (self.tree.size() > 0).then(|| {
-            let hit = self
-                .tree
+        let best = self.tree.as_ref().filter(|t| t.size() > 0).map(|tree| {
+            let hit = tree
                 .query(q)
                 .nearest_one::<SquaredEuclidean<f64>>()
                 .execute();
@@ -100,9 +106,8 @@ impl<const N: usize> NearestIndex<N> {
     #[inline]
     pub fn within(&self, q: &[f64; N], radius: f64, mut visit: impl FnMut(usize, f64)) {
         let r2 = radius * radius;
-        if self.tree.size() > 0 {
-            self.tree
-                .query(q)
+        if let Some(tree) = &self.tree {
+            tree.query(q)
                 .within::<SquaredEuclidean<f64>>(r2)
                 .unsorted()
                 .visit(|hit| {
@@ -120,7 +125,7 @@ impl<const N: usize> NearestIndex<N> {
 
     /// Number of indexed nodes.
     pub fn len(&self) -> usize {
-        self.tree.size() + self.scanned.len()
+        self.tree.as_ref().map_or(0, |t| t.size()) + self.scanned.len()
     }
 
     /// Whether nothing is indexed.

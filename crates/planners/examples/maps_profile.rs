@@ -1,0 +1,59 @@
+//! A fixed workload of the planners on the paper's maps, for deterministic
+//! instruction counts (criterion's timings are noisy on a shared machine):
+//! run it under `valgrind --tool=cachegrind --cache-sim=no` and divide by
+//! the count it prints. The maps, steps and goal rates of the planners bench.
+//!
+//! `cargo run --release -p fieldtree-planners --example maps_profile -- <what>`,
+//! `<what>` one of `build` (the maps only: subtract it from the others),
+//! `rrt_a`, `rrt_b`, `connect_a`, `connect_b`.
+
+use std::hint::black_box;
+
+use fieldtree_planners::{Budget, Planner, Problem, Rrt, RrtConnect, RrtConnectParams, RrtParams};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+const SEEDS: u64 = 1000;
+
+fn main() {
+    let what = std::env::args().nth(1).unwrap_or_else(|| "rrt_a".into());
+    let maps = [common::config_world("env_a"), common::config_world("env_b")];
+    let rrt = Rrt::new(RrtParams {
+        step: 50.0,
+        goal_sample_rate: 0.15,
+        goal_region: 60.0,
+    })
+    .unwrap();
+    let connect = RrtConnect::new(RrtConnectParams {
+        step: 50.0,
+        goal_sample_rate: 0.0,
+    })
+    .unwrap();
+    let budget = Budget::iterations(6000);
+    let run = |map: usize, plan: &dyn Fn(&Problem<'_, 2, _>, &mut ChaCha8Rng) -> bool| {
+        let problem = Problem::new(&maps[map], [50.0, 50.0], [950.0, 950.0]);
+        let clock = std::time::Instant::now();
+        let solved: usize = (1..=SEEDS)
+            .map(|seed| usize::from(plan(&problem, &mut ChaCha8Rng::seed_from_u64(seed))))
+            .sum();
+        let mean = clock.elapsed().as_secs_f64() / SEEDS as f64;
+        eprintln!("{solved}/{SEEDS} solved, {:.2} µs a solve", mean * 1e6);
+    };
+    match what.as_str() {
+        "build" => {}
+        "rrt_a" | "rrt_b" => run(usize::from(what == "rrt_b"), &|p, rng| {
+            black_box(rrt.solve(p, rng, &budget)).is_ok()
+        }),
+        "connect_a" | "connect_b" => run(usize::from(what == "connect_b"), &|p, rng| {
+            black_box(connect.solve(p, rng, &budget)).is_ok()
+        }),
+        other => {
+            eprintln!("unknown workload {other:?}: build, rrt_a, rrt_b, connect_a or connect_b");
+            std::process::exit(2);
+        }
+    }
+    println!("{what}: {SEEDS} solves");
+}
