@@ -303,7 +303,8 @@ struct Row {
     std::string planner, validator;
 };
 
-void run_row(const ProblemSpec &p, const Row &row, const void *arm, unsigned long seed) {
+// `report`: print the run's line; false for the warm-up pass.
+void run_row(const ProblemSpec &p, const Row &row, const void *arm, unsigned long seed, bool report) {
     auto space = std::make_shared<ob::RealVectorStateSpace>(p.dimension);
     ob::RealVectorBounds bounds(p.dimension);
     for (unsigned d = 0; d < p.dimension; ++d) {
@@ -364,6 +365,7 @@ void run_row(const ProblemSpec &p, const Row &row, const void *arm, unsigned lon
     const ob::PlannerStatus status = planner->solve(ptc);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
 
+    if (!report) return;
     const bool solved = status == ob::PlannerStatus::EXACT_SOLUTION;
     ob::PlannerData data(si);
     planner->getPlannerData(data);
@@ -408,7 +410,13 @@ int main(int argc, char **argv) {
         rows = {{"RRT", "exact"},        {"RRTConnect", "exact"},    {"RRTstar", "exact"},
                 {"RRT", "discrete"},     {"RRTConnect", "discrete"}, {"RRTstar", "discrete"}};
     } else fail("kind must be plane or arm, got '" + p.kind + "'");
-    for (const auto &row : rows) run_row(p, row, arm, seed);
+    // An untimed pass first: fieldtree's runs happen in a warm process, and a
+    // fresh one's first solves pay for lazy symbol binding, first-touch pages
+    // and cold caches (measured on env_a at range 50, 100 seeds: RRT's median
+    // 298 us cold against 219 us after a warm-up). The timed pass draws later
+    // numbers from OMPL's seeded generator: still one fixed run per seed.
+    for (const auto &row : rows) run_row(p, row, arm, seed, false);
+    for (const auto &row : rows) run_row(p, row, arm, seed, true);
     if (arm) ft_arm_close(arm);
     return 0;
 }

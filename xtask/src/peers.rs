@@ -36,7 +36,7 @@ pub struct PeerOptions {
     #[arg(long, default_value_t = 100, requires = "peers")]
     pub seeds: u64,
     /// Chunks the seeds are split into, the sides alternating chunk by chunk.
-    #[arg(long, default_value_t = 4, requires = "peers")]
+    #[arg(long, default_value_t = 10, requires = "peers")]
     pub chunks: u64,
     /// Only the named problems (repeatable): env_a_range50, env_a_range20,
     /// env_b_range50, env_b_range20, c5_two_barriers.
@@ -922,7 +922,9 @@ pub fn run(options: &PeerOptions) -> Result<(), String> {
         options.seeds,
         chunks.len(),
         if harness.is_some() {
-            "OMPL 1.5.2 (Debian's libompl-dev), harness bench/ompl/harness.cpp built with g++ -O2."
+            "OMPL 1.5.2 (Debian's libompl-dev), harness bench/ompl/harness.cpp built with g++ -O2; \
+             a harness process (one per seed, so OMPL's seeding fixes each run) runs every planner \
+             once untimed before its timed runs, as fieldtree's side runs in the warm xtask process."
         } else {
             "**OMPL was not installed: the fieldtree side ran alone.**"
         }
