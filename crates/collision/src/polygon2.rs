@@ -119,11 +119,16 @@ impl ConvexObstacle<2> for Polygon2 {
                     return false;
                 }
             } else {
+                // Plain comparisons, not `f64::min`'s NaN handling: `t` is
+                // never NaN (finite over non-zero), and this loop is most of
+                // an exact motion check on Environment B's prisms.
                 let t = slack / rate;
                 if rate > 0.0 {
-                    t_exit = t_exit.min(t);
-                } else {
-                    t_enter = t_enter.max(t);
+                    if t < t_exit {
+                        t_exit = t;
+                    }
+                } else if t > t_enter {
+                    t_enter = t;
                 }
                 if t_enter > t_exit {
                     return false;
