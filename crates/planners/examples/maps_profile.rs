@@ -5,10 +5,13 @@
 //!
 //! `cargo run --release -p fieldtree-planners --example maps_profile -- <what>`,
 //! `<what>` one of `build` (the maps only: subtract it from the others),
-//! `rrt_a`, `rrt_b`, `connect_a`, `connect_b`.
+//! `rrt_a`, `rrt_b`, `connect_a`, `connect_b`. It also prints a digest of
+//! every returned path, bit for bit, so a speed change can be shown to leave
+//! the answers alone.
 
 use std::hint::black_box;
 
+use fieldtree_collision::World2;
 use fieldtree_planners::{Budget, Planner, Problem, Rrt, RrtConnect, RrtConnectParams, RrtParams};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -33,22 +36,35 @@ fn main() {
     })
     .unwrap();
     let budget = Budget::iterations(6000);
-    let run = |map: usize, plan: &dyn Fn(&Problem<'_, 2, _>, &mut ChaCha8Rng) -> bool| {
+    type Plan<'a> = &'a dyn Fn(&Problem<'_, 2, World2>, &mut ChaCha8Rng) -> Option<Vec<[f64; 2]>>;
+    let run = |map: usize, plan: Plan<'_>| {
         let problem = Problem::new(&maps[map], [50.0, 50.0], [950.0, 950.0]);
         let clock = std::time::Instant::now();
-        let solved: usize = (1..=SEEDS)
-            .map(|seed| usize::from(plan(&problem, &mut ChaCha8Rng::seed_from_u64(seed))))
-            .sum();
+        let paths: Vec<Option<Vec<[f64; 2]>>> = (1..=SEEDS)
+            .map(|seed| plan(&problem, &mut ChaCha8Rng::seed_from_u64(seed)))
+            .collect();
         let mean = clock.elapsed().as_secs_f64() / SEEDS as f64;
-        eprintln!("{solved}/{SEEDS} solved, {:.2} µs a solve", mean * 1e6);
+        let solved = paths.iter().flatten().count();
+        // FNV-1a over the coordinates' bits, a separator between paths.
+        let digest = paths.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, path| {
+            let bits = path.iter().flatten().flatten().map(|x| x.to_bits());
+            bits.chain([u64::MAX])
+                .fold(h, |h, b| (h ^ b).wrapping_mul(0x0100_0000_01b3))
+        });
+        eprintln!(
+            "{solved}/{SEEDS} solved, {:.2} µs a solve, paths digest {digest:016x}",
+            mean * 1e6
+        );
     };
     match what.as_str() {
         "build" => {}
         "rrt_a" | "rrt_b" => run(usize::from(what == "rrt_b"), &|p, rng| {
-            black_box(rrt.solve(p, rng, &budget)).is_ok()
+            black_box(rrt.solve(p, rng, &budget)).ok().map(|s| s.path)
         }),
         "connect_a" | "connect_b" => run(usize::from(what == "connect_b"), &|p, rng| {
-            black_box(connect.solve(p, rng, &budget)).is_ok()
+            black_box(connect.solve(p, rng, &budget))
+                .ok()
+                .map(|s| s.path)
         }),
         other => {
             eprintln!("unknown workload {other:?}: build, rrt_a, rrt_b, connect_a or connect_b");

@@ -28,6 +28,16 @@ pub(crate) struct Growth<G> {
 
 /// `from` moved at most `step` toward `to`.
 #[inline]
+/// The squared distance as the nearest-neighbour index computes it.
+fn squared_distance<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    let mut d2 = 0.0;
+    for i in 0..N {
+        let d = a[i] - b[i];
+        d2 += d * d;
+    }
+    d2
+}
+
 pub(crate) fn steer<const N: usize>(from: &[f64; N], to: &[f64; N], step: f64) -> [f64; N] {
     let d = vector::distance(from, to);
     if d <= step {
@@ -57,6 +67,10 @@ impl<G> Growth<G> {
         let mut index = NearestIndex::default();
         index.insert(&problem.start, 0).map_err(PlanError::Index)?;
         let mut stats = SearchStats::default();
+        // The node nearest the goal, kept as nodes arrive: a goal sample
+        // (a fixed query, 15 % of Table 1's iterations) then needs no index
+        // query. Strictly nearer replaces, so ties keep the earlier node.
+        let mut nearest_goal = (0usize, squared_distance(&problem.start, &goal));
 
         // A start already within reach of the goal needs no search.
         if let Some(solution) = self.try_goal(world, &mut tree, 0, goal, &mut stats, &clock) {
@@ -73,8 +87,13 @@ impl<G> Growth<G> {
             }
             let q_rand = sampler.sample_tagged(rng).0;
             let target = self.guidance.target(world, &q_rand, &goal, self.step);
-            let Some((near_id, _)) = index.nearest(&target) else {
-                unreachable!("the index always holds the root");
+            let near_id = if target == goal {
+                nearest_goal.0
+            } else {
+                let Some((id, _)) = index.nearest(&target) else {
+                    unreachable!("the index always holds the root");
+                };
+                id
             };
             let near = tree.nodes[near_id];
             let q_new = steer(&near, &target, self.step);
@@ -89,6 +108,10 @@ impl<G> Growth<G> {
             };
             let id = tree.push(q_new, near_id);
             index.insert(&q_new, id).map_err(PlanError::Index)?;
+            let to_goal = squared_distance(&q_new, &goal);
+            if to_goal < nearest_goal.1 {
+                nearest_goal = (id, to_goal);
+            }
             if let Some(solution) = self.try_goal(world, &mut tree, id, goal, &mut stats, &clock) {
                 return Ok(solution);
             }
