@@ -7,6 +7,7 @@
 //! beside the exact one), so figures are read as ratios on a noisy machine.
 
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
@@ -29,23 +30,50 @@ fn paper_rrt_apf() -> RrtApf {
     common::table1_rrt_apf()
 }
 
-/// Benchmarks `planner` on `problem` with a new seed each iteration (1, 2, …),
-/// so criterion's statistics are over the seed distribution.
+/// Seeds a planner entry cycles through (1, 2, …, then 1 again), so every
+/// run of the bench draws from the same runs.
+const SEEDS: u64 = 1000;
+
+/// Benchmarks `planner` on `problem` with the next seed each iteration, so
+/// criterion's statistics are over the seed distribution; its estimate is a
+/// mean over consecutive seeds, so every solve's own time is kept too and
+/// the median over solves (what the issues' targets are stated in) printed
+/// beside it.
 fn bench_seeds<P: Planner<2, World2>>(
     g: &mut BenchmarkGroup<'_, WallTime>,
+    group: &str,
     name: &str,
     planner: &P,
     problem: &Problem<'_, 2, World2>,
     budget: &Budget,
 ) {
     let mut seed = 0u64;
+    let mut times = Vec::new();
     g.bench_function(name, |b| {
-        b.iter(|| {
-            seed += 1;
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            black_box(planner.solve(problem, &mut rng, budget).ok())
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                seed = seed % SEEDS + 1;
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                let start = Instant::now();
+                black_box(planner.solve(problem, &mut rng, budget).ok());
+                let took = start.elapsed();
+                total += took;
+                times.push(took.as_secs_f64());
+            }
+            total
         })
     });
+    if !times.is_empty() {
+        times.sort_by(f64::total_cmp);
+        eprintln!(
+            "{group}/{name}: {} solves, per solve median {:.1} µs, p90 {:.1} µs, mean {:.1} µs",
+            times.len(),
+            times[times.len() / 2] * 1e6,
+            times[times.len() * 9 / 10] * 1e6,
+            times.iter().sum::<f64>() / times.len() as f64 * 1e6
+        );
+    }
 }
 
 fn planners(c: &mut Criterion) {
@@ -61,12 +89,26 @@ fn planners(c: &mut Criterion) {
     })
     .unwrap();
     // A new seed each iteration: the median is over the seed distribution.
-    bench_seeds(&mut g, "rrt_apf", &rrt_apf, &problem, &budget);
+    bench_seeds(&mut g, "plan_env_a", "rrt_apf", &rrt_apf, &problem, &budget);
     // Section 2.4 as written, which the paper's scenarios run: the
     // algorithm this group measured before the passage guard existed.
     let as_written = paper_rrt_apf().with_passage_guard(PassageGuard::PAPER);
-    bench_seeds(&mut g, "rrt_apf_as_written", &as_written, &problem, &budget);
-    bench_seeds(&mut g, "rrt_baseline", &rrt, &problem, &budget);
+    bench_seeds(
+        &mut g,
+        "plan_env_a",
+        "rrt_apf_as_written",
+        &as_written,
+        &problem,
+        &budget,
+    );
+    bench_seeds(
+        &mut g,
+        "plan_env_a",
+        "rrt_baseline",
+        &rrt,
+        &problem,
+        &budget,
+    );
     // The planners beyond the paper, in the same group and run. RRT-Connect
     // and RRT* to their first path; the anytime planners for a fixed 2000
     // iterations (their cost is the whole budget, not the first path).
@@ -86,9 +128,17 @@ fn planners(c: &mut Criterion) {
     let star_anytime = RrtStar::new(star(Termination::Anytime)).unwrap();
     let informed_anytime = InformedRrtStar::new(star(Termination::Anytime)).unwrap();
     let anytime_budget = Budget::iterations(2000);
-    bench_seeds(&mut g, "rrt_connect", &connect, &problem, &budget);
     bench_seeds(
         &mut g,
+        "plan_env_a",
+        "rrt_connect",
+        &connect,
+        &problem,
+        &budget,
+    );
+    bench_seeds(
+        &mut g,
+        "plan_env_a",
         "rrt_star_first_path",
         &star_first,
         &problem,
@@ -96,6 +146,7 @@ fn planners(c: &mut Criterion) {
     );
     bench_seeds(
         &mut g,
+        "plan_env_a",
         "rrt_star_anytime_2000",
         &star_anytime,
         &problem,
@@ -103,6 +154,7 @@ fn planners(c: &mut Criterion) {
     );
     bench_seeds(
         &mut g,
+        "plan_env_a",
         "informed_rrt_star_anytime_2000",
         &informed_anytime,
         &problem,
@@ -115,8 +167,22 @@ fn planners(c: &mut Criterion) {
     let mut g = c.benchmark_group("plan_env_b");
     let env_b = world("env_b");
     let problem = Problem::new(&env_b, [50.0, 50.0], [950.0, 950.0]);
-    bench_seeds(&mut g, "rrt_connect", &connect, &problem, &budget);
-    bench_seeds(&mut g, "rrt_baseline", &rrt, &problem, &budget);
+    bench_seeds(
+        &mut g,
+        "plan_env_b",
+        "rrt_connect",
+        &connect,
+        &problem,
+        &budget,
+    );
+    bench_seeds(
+        &mut g,
+        "plan_env_b",
+        "rrt_baseline",
+        &rrt,
+        &problem,
+        &budget,
+    );
     g.finish();
 }
 

@@ -39,11 +39,18 @@ fn main() {
     type Plan<'a> = &'a dyn Fn(&Problem<'_, 2, World2>, &mut ChaCha8Rng) -> Option<Vec<[f64; 2]>>;
     let run = |map: usize, plan: Plan<'_>| {
         let problem = Problem::new(&maps[map], [50.0, 50.0], [950.0, 950.0]);
-        let clock = std::time::Instant::now();
+        let mut times = Vec::with_capacity(SEEDS as usize);
         let paths: Vec<Option<Vec<[f64; 2]>>> = (1..=SEEDS)
-            .map(|seed| plan(&problem, &mut ChaCha8Rng::seed_from_u64(seed)))
+            .map(|seed| {
+                let clock = std::time::Instant::now();
+                let path = plan(&problem, &mut ChaCha8Rng::seed_from_u64(seed));
+                times.push(clock.elapsed().as_secs_f64());
+                path
+            })
             .collect();
-        let mean = clock.elapsed().as_secs_f64() / SEEDS as f64;
+        let mean = times.iter().sum::<f64>() / SEEDS as f64;
+        times.sort_by(f64::total_cmp);
+        let median = times[times.len() / 2];
         let solved = paths.iter().flatten().count();
         // FNV-1a over the coordinates' bits, a separator between paths.
         let digest = paths.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, path| {
@@ -52,7 +59,8 @@ fn main() {
                 .fold(h, |h, b| (h ^ b).wrapping_mul(0x0100_0000_01b3))
         });
         eprintln!(
-            "{solved}/{SEEDS} solved, {:.2} µs a solve, paths digest {digest:016x}",
+            "{solved}/{SEEDS} solved, per solve median {:.2} µs, mean {:.2} µs, paths digest {digest:016x}",
+            median * 1e6,
             mean * 1e6
         );
     };
