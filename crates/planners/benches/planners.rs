@@ -34,50 +34,68 @@ fn paper_rrt_apf() -> RrtApf {
 /// run of the bench draws from the same runs.
 const SEEDS: u64 = 1000;
 
-/// Benchmarks `planner` on `problem` with the next seed each iteration, so
-/// criterion's statistics are over the seed distribution; its estimate is a
-/// mean over consecutive seeds, so every solve's own time is kept too and
-/// the median over solves (what the issues' targets are stated in) printed
-/// beside it.
-fn bench_seeds<P: Planner<2, World2>>(
-    g: &mut BenchmarkGroup<'_, WallTime>,
-    group: &str,
-    name: &str,
-    planner: &P,
-    problem: &Problem<'_, 2, World2>,
-    budget: &Budget,
-) {
-    let mut seed = 0u64;
-    let mut times = Vec::new();
-    g.bench_function(name, |b| {
-        b.iter_custom(|iters| {
-            let mut total = Duration::ZERO;
-            for _ in 0..iters {
-                seed = seed % SEEDS + 1;
-                let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                let start = Instant::now();
-                black_box(planner.solve(problem, &mut rng, budget).ok());
-                let took = start.elapsed();
-                total += took;
-                times.push(took.as_secs_f64());
-            }
-            total
-        })
-    });
-    if !times.is_empty() {
-        times.sort_by(f64::total_cmp);
-        eprintln!(
-            "{group}/{name}: {} solves, per solve median {:.1} µs, p90 {:.1} µs, mean {:.1} µs",
-            times.len(),
-            times[times.len() / 2] * 1e6,
-            times[times.len() * 9 / 10] * 1e6,
-            times.iter().sum::<f64>() / times.len() as f64 * 1e6
-        );
+/// A criterion group of planners solving over the cycled seeds: each
+/// iteration the next seed, so criterion's statistics are over the seed
+/// distribution. Its estimate is a mean over consecutive seeds, so every
+/// solve's own time is kept too and the median over solves (what the
+/// issues' targets are stated in) printed beside it.
+struct SeededGroup<'a> {
+    group: BenchmarkGroup<'a, WallTime>,
+    name: &'static str,
+}
+
+impl<'a> SeededGroup<'a> {
+    fn new(c: &'a mut Criterion, name: &'static str) -> Self {
+        Self {
+            group: c.benchmark_group(name),
+            name,
+        }
+    }
+
+    fn bench<P: Planner<2, World2>>(
+        &mut self,
+        entry: &str,
+        planner: &P,
+        problem: &Problem<'_, 2, World2>,
+        budget: &Budget,
+    ) {
+        let mut seed = 0u64;
+        let mut times = Vec::new();
+        self.group.bench_function(entry, |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    seed = seed % SEEDS + 1;
+                    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                    let start = Instant::now();
+                    black_box(planner.solve(problem, &mut rng, budget).ok());
+                    let took = start.elapsed();
+                    total += took;
+                    times.push(took.as_secs_f64());
+                }
+                total
+            })
+        });
+        if !times.is_empty() {
+            times.sort_by(f64::total_cmp);
+            eprintln!(
+                "{}/{entry}: {} solves, per solve median {:.1} µs, p90 {:.1} µs, mean {:.1} µs",
+                self.name,
+                times.len(),
+                times[times.len() / 2] * 1e6,
+                times[times.len() * 9 / 10] * 1e6,
+                times.iter().sum::<f64>() / times.len() as f64 * 1e6
+            );
+        }
+    }
+
+    fn finish(self) {
+        self.group.finish();
     }
 }
 
 fn planners(c: &mut Criterion) {
-    let mut g = c.benchmark_group("plan_env_a");
+    let mut g = SeededGroup::new(c, "plan_env_a");
     let env_a = world("env_a");
     let problem = Problem::new(&env_a, [50.0, 50.0], [950.0, 950.0]);
     let budget = Budget::iterations(6000);
@@ -89,26 +107,12 @@ fn planners(c: &mut Criterion) {
     })
     .unwrap();
     // A new seed each iteration: the median is over the seed distribution.
-    bench_seeds(&mut g, "plan_env_a", "rrt_apf", &rrt_apf, &problem, &budget);
+    g.bench("rrt_apf", &rrt_apf, &problem, &budget);
     // Section 2.4 as written, which the paper's scenarios run: the
     // algorithm this group measured before the passage guard existed.
     let as_written = paper_rrt_apf().with_passage_guard(PassageGuard::PAPER);
-    bench_seeds(
-        &mut g,
-        "plan_env_a",
-        "rrt_apf_as_written",
-        &as_written,
-        &problem,
-        &budget,
-    );
-    bench_seeds(
-        &mut g,
-        "plan_env_a",
-        "rrt_baseline",
-        &rrt,
-        &problem,
-        &budget,
-    );
+    g.bench("rrt_apf_as_written", &as_written, &problem, &budget);
+    g.bench("rrt_baseline", &rrt, &problem, &budget);
     // The planners beyond the paper, in the same group and run. RRT-Connect
     // and RRT* to their first path; the anytime planners for a fixed 2000
     // iterations (their cost is the whole budget, not the first path).
@@ -128,33 +132,15 @@ fn planners(c: &mut Criterion) {
     let star_anytime = RrtStar::new(star(Termination::Anytime)).unwrap();
     let informed_anytime = InformedRrtStar::new(star(Termination::Anytime)).unwrap();
     let anytime_budget = Budget::iterations(2000);
-    bench_seeds(
-        &mut g,
-        "plan_env_a",
-        "rrt_connect",
-        &connect,
-        &problem,
-        &budget,
-    );
-    bench_seeds(
-        &mut g,
-        "plan_env_a",
-        "rrt_star_first_path",
-        &star_first,
-        &problem,
-        &budget,
-    );
-    bench_seeds(
-        &mut g,
-        "plan_env_a",
+    g.bench("rrt_connect", &connect, &problem, &budget);
+    g.bench("rrt_star_first_path", &star_first, &problem, &budget);
+    g.bench(
         "rrt_star_anytime_2000",
         &star_anytime,
         &problem,
         &anytime_budget,
     );
-    bench_seeds(
-        &mut g,
-        "plan_env_a",
+    g.bench(
         "informed_rrt_star_anytime_2000",
         &informed_anytime,
         &problem,
@@ -164,25 +150,11 @@ fn planners(c: &mut Criterion) {
 
     // Issue 10's RRT-Connect target is on Environment B (under 40 µs), with
     // plain RRT on the same map and seeds as the baseline.
-    let mut g = c.benchmark_group("plan_env_b");
+    let mut g = SeededGroup::new(c, "plan_env_b");
     let env_b = world("env_b");
     let problem = Problem::new(&env_b, [50.0, 50.0], [950.0, 950.0]);
-    bench_seeds(
-        &mut g,
-        "plan_env_b",
-        "rrt_connect",
-        &connect,
-        &problem,
-        &budget,
-    );
-    bench_seeds(
-        &mut g,
-        "plan_env_b",
-        "rrt_baseline",
-        &rrt,
-        &problem,
-        &budget,
-    );
+    g.bench("rrt_connect", &connect, &problem, &budget);
+    g.bench("rrt_baseline", &rrt, &problem, &budget);
     g.finish();
 }
 
