@@ -26,9 +26,8 @@ pub(crate) struct Growth<G> {
     pub guidance: G,
 }
 
-/// `from` moved at most `step` toward `to`.
-#[inline]
 /// The squared distance as the nearest-neighbour index computes it.
+#[inline]
 fn squared_distance<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
     let mut d2 = 0.0;
     for i in 0..N {
@@ -38,6 +37,8 @@ fn squared_distance<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
     d2
 }
 
+/// `from` moved at most `step` toward `to`.
+#[inline]
 pub(crate) fn steer<const N: usize>(from: &[f64; N], to: &[f64; N], step: f64) -> [f64; N] {
     let d = vector::distance(from, to);
     if d <= step {
