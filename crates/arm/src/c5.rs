@@ -412,6 +412,33 @@ fn lanes_separation<const L: usize, const K: usize>(
     out
 }
 
+/// Per lane, whether the box `[lo, hi]` (in lanes) comes within
+/// `reach = radius[l] · rate + r` of the box `[olo, ohi]`: the squared gap
+/// between the boxes against the squared reach. The safe radii's cull, for a
+/// joint's capsules together and for one capsule.
+#[inline(always)]
+fn within_reach<const L: usize, const K: usize, B: std::ops::Index<usize, Output = f64>>(
+    lo: &Lanes3<L, K>,
+    hi: &Lanes3<L, K>,
+    olo: &B,
+    ohi: &B,
+    radius: &[f64; L],
+    rate: f64,
+    r: f64,
+) -> [bool; L] {
+    let mut gap2 = [0.0; L];
+    for k in 0..K {
+        for l in 0..L {
+            let g = max(max(olo[k] - hi[k][l], lo[k][l] - ohi[k]), 0.0);
+            gap2[l] += g * g;
+        }
+    }
+    std::array::from_fn(|l| {
+        let reach = radius[l] * rate + r;
+        gap2[l] <= reach * reach
+    })
+}
+
 /// Per lane, the largest of the coordinates (reduced pairwise).
 #[inline(always)]
 fn largest_coordinate<const L: usize, const K: usize>(v: &Lanes3<L, K>) -> [f64; L] {
@@ -1220,19 +1247,7 @@ impl C5Fast {
             }
             let r = r + CULL_SLACK;
             for (o, (olo, ohi)) in obstacles.aabbs.iter().enumerate().take(64) {
-                let mut gap2 = [0.0; L];
-                for k in 0..3 {
-                    for l in 0..L {
-                        let g = max(max(olo[k] - ghi[k][l], glo[k][l] - ohi[k]), 0.0);
-                        gap2[l] += g * g;
-                    }
-                }
-                let mut need = [false; L];
-                for l in 0..L {
-                    let reach = enough[l] * s + r;
-                    need[l] = gap2[l] <= reach * reach;
-                }
-                if !any(&need) {
+                if !any(&within_reach(&glo, &ghi, olo, ohi, enough, s, r)) {
                     culled[j] |= 1 << o;
                 }
             }
@@ -1245,19 +1260,8 @@ impl C5Fast {
             let s = rates.cap[c];
             let r = self.radius[c] + CULL_SLACK;
             let (olo, ohi) = (&t.lo, &t.hi);
-            let mut gap2 = [0.0; L];
-            for k in 0..K {
-                for l in 0..L {
-                    let g = max(max(olo[k] - hi[c][k][l], lo[c][k][l] - ohi[k]), 0.0);
-                    gap2[l] += g * g;
-                }
-            }
             // Whether the bound could lower the radius found so far.
-            let mut need = [false; L];
-            for l in 0..L {
-                let reach = h[l] * s + r;
-                need[l] = gap2[l] <= reach * reach;
-            }
+            let need = within_reach(&lo[c], &hi[c], olo, ohi, &h, s, r);
             if !any(&need) {
                 continue;
             }
