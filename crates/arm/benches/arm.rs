@@ -12,69 +12,19 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fieldtree_arm::{CheckPath, JointSpaceChecker, LANES};
-use fieldtree_collision::WorldSpec3;
 use fieldtree_core::{MotionValidity, PointValidity};
 use fieldtree_planners::{Budget, Planner, Problem, Rrt, RrtConnect, RrtConnectParams, RrtParams};
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-const SCENARIO: &str = include_str!("../../../configs/c5_two_barriers.toml");
+mod common;
 
-/// The scenario file's `[world]` bounds and obstacles.
-fn scene() -> WorldSpec3 {
-    let file: toml::Table = toml::from_str(SCENARIO).unwrap();
-    let world = file["world"].as_table().unwrap();
-    let mut spec = toml::Table::new();
-    for key in ["bounds", "obstacles"] {
-        spec.insert(key.into(), world[key].clone());
-    }
-    spec.try_into().unwrap()
-}
-
-/// The scenario's start configuration.
-fn start() -> [f64; 6] {
-    let file: toml::Table = toml::from_str(SCENARIO).unwrap();
-    let start = file["problem"]["start"].as_array().unwrap();
-    std::array::from_fn(|i| start[i].as_float().unwrap())
-}
-
-/// The scenario's goal: its `goal_pose` solved by IK when the scenario loads
-/// (the collision-free analytical branch nearest the start; the last sample
-/// of docs/data/trajectories/c5_two_barriers_rrt_seed1.csv). Checked here:
-/// the flange reaches the pose's position.
-fn goal(checker: &JointSpaceChecker<6>) -> [f64; 6] {
-    const GOAL: [f64; 6] = [
-        -0.9886561436873048,
-        1.3944828025626097,
-        -1.5465544725492573,
-        1.7228679967815443,
-        std::f64::consts::FRAC_PI_2,
-        2.1529365099024886,
-    ];
-    let file: toml::Table = toml::from_str(SCENARIO).unwrap();
-    let position = file["problem"]["goal_pose"]["position"].as_array().unwrap();
-    let tip = checker
-        .model()
-        .chain()
-        .tip_pose(&GOAL)
-        .unwrap()
-        .translation
-        .vector;
-    for k in 0..3 {
-        assert!((tip[k] - position[k].as_float().unwrap()).abs() < 1e-9);
-    }
-    assert!(checker.point_valid(&GOAL));
-    GOAL
-}
+use common::{configurations_and_steps, goal, scene, start};
 
 fn validity(c: &mut Criterion) {
     let fast = JointSpaceChecker::jaka_c5(&scene()).unwrap();
     let generic = fast.clone().with_path(CheckPath::Generic);
-    let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let bounds = fieldtree_core::StateSpace::bounds(&fast);
-    let qs: Vec<[f64; 6]> = (0..1024)
-        .map(|_| std::array::from_fn(|i| rng.random_range(bounds.lower[i]..bounds.upper[i])))
-        .collect();
+    let (qs, steps) = configurations_and_steps(&fast);
     let valid = qs.iter().filter(|q| fast.point_valid(q)).count();
     eprintln!(
         "{valid}/{} of the benchmark configurations are valid",
@@ -114,18 +64,6 @@ fn validity(c: &mut Criterion) {
     });
     group.finish();
 
-    // One certified motion check of a planner-sized step (0.2 rad).
-    let steps: Vec<([f64; 6], [f64; 6])> = qs
-        .iter()
-        .filter(|q| fast.point_valid(q))
-        .map(|a| {
-            let b: [f64; 6] = std::array::from_fn(|i| {
-                (a[i] + 0.2 * (2.0 * rng.random::<f64>() - 1.0) / 6f64.sqrt())
-                    .clamp(bounds.lower[i], bounds.upper[i])
-            });
-            (*a, b)
-        })
-        .collect();
     // The batch's use: four configurations of one motion (t = 0, 1/3, 2/3,
     // 1 of each 0.2 rad step, as the certified check's first batch), beside
     // the same configurations checked one by one.

@@ -2,56 +2,31 @@
 //! deterministic instruction counts (criterion's timings are noisy on a
 //! shared machine): run it under
 //! `valgrind --tool=cachegrind --cache-sim=no` and divide by the count it
-//! prints. The same configurations and seeds as the arm bench.
+//! prints. The arm bench's configurations and seeds (`benches/common`).
 //!
 //! `cargo run --release -p fieldtree-arm --example c5_profile -- <what>`, with
-//! `<what>` one of `build` (the checker only: subtract it from the others),
-//! `point`, `batch`, `motion`, `connect`.
+//! `<what>` one of `build` (the checker and the workload only: subtract it
+//! from the others), `point`, `batch`, `motion`, `connect`.
 
 use std::hint::black_box;
 
 use fieldtree_arm::{JointSpaceChecker, LANES};
-use fieldtree_collision::WorldSpec3;
 use fieldtree_core::{MotionValidity, PointValidity};
 use fieldtree_planners::{Budget, Planner, Problem, RrtConnect, RrtConnectParams};
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-const SCENARIO: &str = include_str!("../../../configs/c5_two_barriers.toml");
+#[path = "../benches/common/mod.rs"]
+mod common;
 
-fn scene() -> WorldSpec3 {
-    let file: toml::Table = toml::from_str(SCENARIO).unwrap();
-    let world = file["world"].as_table().unwrap();
-    let mut spec = toml::Table::new();
-    for key in ["bounds", "obstacles"] {
-        spec.insert(key.into(), world[key].clone());
-    }
-    spec.try_into().unwrap()
-}
-
-fn problem_ends(file: &toml::Table) -> [f64; 6] {
-    let start = file["problem"]["start"].as_array().unwrap();
-    std::array::from_fn(|i| start[i].as_float().unwrap())
-}
-
-/// The goal configuration the arm bench uses (the scenario's goal pose by IK).
-const GOAL: [f64; 6] = [
-    -0.9886561436873048,
-    1.3944828025626097,
-    -1.5465544725492573,
-    1.7228679967815443,
-    std::f64::consts::FRAC_PI_2,
-    2.1529365099024886,
-];
+use common::{configurations_and_steps, goal, scene, start};
 
 fn main() {
     let what = std::env::args().nth(1).unwrap_or_else(|| "point".into());
     let c5 = JointSpaceChecker::jaka_c5(&scene()).unwrap();
-    let bounds = fieldtree_core::StateSpace::bounds(&c5);
-    let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let qs: Vec<[f64; 6]> = (0..1024)
-        .map(|_| std::array::from_fn(|i| rng.random_range(bounds.lower[i]..bounds.upper[i])))
-        .collect();
+    // The whole workload, whatever is run, so `build` subtracts all of it.
+    let (qs, steps) = configurations_and_steps(&c5);
+    let (start, goal) = (start(), goal(&c5));
     const ROUNDS: usize = 20;
     let count = match what.as_str() {
         "build" => 0,
@@ -78,17 +53,6 @@ fn main() {
             ROUNDS * qs.len()
         }
         "motion" => {
-            let steps: Vec<([f64; 6], [f64; 6])> = qs
-                .iter()
-                .filter(|q| c5.point_valid(q))
-                .map(|a| {
-                    let b: [f64; 6] = std::array::from_fn(|i| {
-                        (a[i] + 0.2 * (2.0 * rng.random::<f64>() - 1.0) / 6f64.sqrt())
-                            .clamp(bounds.lower[i], bounds.upper[i])
-                    });
-                    (*a, b)
-                })
-                .collect();
             let mut free = 0;
             for _ in 0..ROUNDS {
                 for (a, b) in &steps {
@@ -99,8 +63,7 @@ fn main() {
             ROUNDS * steps.len()
         }
         "connect" => {
-            let file: toml::Table = toml::from_str(SCENARIO).unwrap();
-            let problem = Problem::new(&c5, problem_ends(&file), GOAL);
+            let problem = Problem::new(&c5, start, goal);
             let connect = RrtConnect::new(RrtConnectParams {
                 step: 0.2,
                 goal_sample_rate: 0.15,
