@@ -106,7 +106,6 @@ fn planners(c: &mut Criterion) {
         goal_region: 60.0,
     })
     .unwrap();
-    // A new seed each iteration: the median is over the seed distribution.
     g.bench("rrt_apf", &rrt_apf, &problem, &budget);
     // Section 2.4 as written, which the paper's scenarios run: the
     // algorithm this group measured before the passage guard existed.
