@@ -14,10 +14,10 @@
 
 use std::path::Path;
 
-use fieldtree_arm::{JointSpaceChecker, RobotModel};
+use fieldtree_arm::JointSpaceChecker;
 use fieldtree_collision::{
     BoundsSpec3, MovableShape, MovingObstacleSpec3, MovingWorld3, MovingWorldSpec3, ObstacleSpec3,
-    PointValidity, WorldError, WorldSpec3,
+    PointValidity, WorldSpec3,
 };
 use fieldtree_kinematics::{Chain, CollisionGeometry};
 use fieldtree_planners::{DynamicRrt, Execution, ReplanningTree};
@@ -25,9 +25,15 @@ use serde::Deserialize;
 
 use crate::error::FieldIssue;
 use crate::schema::ProblemSpec;
+use crate::world::{checked_joints, load_robot, parse, world_issue};
 
 /// `[world]` of kind `arm` in a dynamic scenario: the static arm world's
 /// fields (no `support`: a dynamic run measures no clearance) plus `moving`.
+/// The fields are repeated rather than flattened from [`ArmWorldSpec`]
+/// because serde's `flatten` ignores `deny_unknown_fields`, and a misspelt
+/// key must stay an error; the robot is loaded by the same code.
+///
+/// [`ArmWorldSpec`]: crate::ArmWorldSpec
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DynamicArmWorldSpec {
@@ -87,11 +93,6 @@ impl ArmDynamic {
     }
 }
 
-fn world_issue(e: WorldError) -> FieldIssue {
-    let e = e.within("world");
-    FieldIssue::value(e.field, e.value, e.reason)
-}
-
 fn shape_name(o: &ObstacleSpec3) -> String {
     o.label()
         .map_or_else(|| "(unlabelled)".to_owned(), |l| format!("{l:?}"))
@@ -104,33 +105,14 @@ pub(crate) fn build(
     folder: &Path,
     planner: &DynamicRrt,
 ) -> Result<ArmDynamic, FieldIssue> {
-    let spec: DynamicArmWorldSpec =
-        toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| FieldIssue::Schema {
-                table: "world".into(),
-                message: e.message().trim_end().to_owned(),
-            })?;
-    let mut paths = [folder.join(&spec.robot), folder.join(&spec.srdf)];
-    for (path, (field, name)) in paths
-        .iter_mut()
-        .zip([("world.robot", &spec.robot), ("world.srdf", &spec.srdf)])
-    {
-        if !path.is_file() {
-            return Err(FieldIssue::value(
-                field,
-                format!("{name:?}"),
-                format!("no such file ({})", path.display()),
-            ));
-        }
-    }
-    let model = RobotModel::from_files(
-        &paths[0],
-        &paths[1],
+    let spec: DynamicArmWorldSpec = parse(&table)?;
+    let model = load_robot(
+        folder,
+        &spec.robot,
+        &spec.srdf,
         spec.base_link.as_deref(),
         spec.tip_link.as_deref(),
-    )
-    .map_err(|e| FieldIssue::value("world.robot", format!("{:?}", spec.robot), e.to_string()))?;
+    )?;
     let moving_spec = MovingWorldSpec3 {
         bounds: spec.bounds,
         obstacles: spec.obstacles.clone(),
@@ -164,7 +146,7 @@ pub(crate) fn build(
     };
     let checker = JointSpaceChecker::<6>::new(model.clone(), &fixed)
         .map_err(|e| FieldIssue::value("world", "(robot and obstacles)", e.to_string()))?;
-    let start = joints("problem.start", &problem.start, &checker)?;
+    let start = checked_joints("problem.start", &problem.start, &checker)?;
     if let Some(pose) = &problem.goal_pose {
         return Err(FieldIssue::value(
             "problem.goal_pose",
@@ -179,7 +161,7 @@ pub(crate) fn build(
             "give the goal's joint values",
         ));
     };
-    let goal = joints("problem.goal", goal, &checker)?;
+    let goal = checked_joints("problem.goal", goal, &checker)?;
     // Each moving obstacle alone: over its whole path it must keep off the
     // links fixed to the base (which cannot step aside; the arm's checker
     // refuses such a world), and at t = 0 it must not sit on the robot.
@@ -223,8 +205,9 @@ pub(crate) fn build(
             ));
         }
     }
+    // The audit reads the same file on its own (load_robot found it).
     let audit = ArmAudit::from_urdf(
-        &paths[0],
+        &folder.join(&spec.robot),
         spec.base_link.as_deref(),
         spec.tip_link.as_deref(),
     )
@@ -238,23 +221,6 @@ pub(crate) fn build(
         audit,
         tree: crate::dynamic::goal_tree(planner, goal)?,
     })
-}
-
-/// Six finite joint values within the limits and free of the fixed obstacles.
-fn joints(field: &str, q: &[f64], checker: &JointSpaceChecker<6>) -> Result<[f64; 6], FieldIssue> {
-    let value = format!("{q:?}");
-    if q.len() != 6 {
-        return Err(FieldIssue::value(
-            field,
-            value,
-            format!("expected 6 joint values, found {}", q.len()),
-        ));
-    }
-    let q: [f64; 6] = std::array::from_fn(|i| q[i]);
-    checker
-        .check_configuration(field, &q)
-        .map_err(|e| FieldIssue::value(field, &value, e.to_string()))?;
-    Ok(q)
 }
 
 type V3 = [f64; 3];

@@ -115,7 +115,7 @@ impl BuiltWorld {
     }
 }
 
-fn parse<T: DeserializeOwned>(table: &toml::Table) -> Result<T, FieldIssue> {
+pub(crate) fn parse<T: DeserializeOwned>(table: &toml::Table) -> Result<T, FieldIssue> {
     toml::Value::Table(table.clone())
         .try_into()
         .map_err(|e: toml::de::Error| FieldIssue::Schema {
@@ -124,9 +124,37 @@ fn parse<T: DeserializeOwned>(table: &toml::Table) -> Result<T, FieldIssue> {
         })
 }
 
-fn world_issue(e: WorldError) -> FieldIssue {
+pub(crate) fn world_issue(e: WorldError) -> FieldIssue {
     let e = e.within("world");
     FieldIssue::value(e.field, e.value, e.reason)
+}
+
+/// The robot of an arm world: its URDF and SRDF resolved against `folder`
+/// (the scenario file's), each error naming `world.robot` or `world.srdf`.
+pub(crate) fn load_robot(
+    folder: &Path,
+    robot: &str,
+    srdf: &str,
+    base_link: Option<&str>,
+    tip_link: Option<&str>,
+) -> Result<RobotModel, FieldIssue> {
+    let urdf = existing_file(folder, "world.robot", robot)?;
+    let srdf_path = existing_file(folder, "world.srdf", srdf)?;
+    RobotModel::from_files(&urdf, &srdf_path, base_link, tip_link)
+        .map_err(|e| FieldIssue::value("world.robot", format!("{robot:?}"), e.to_string()))
+}
+
+/// `name` resolved against `folder`, if it is a file.
+fn existing_file(folder: &Path, field: &str, name: &str) -> Result<PathBuf, FieldIssue> {
+    let path = folder.join(name);
+    if !path.is_file() {
+        return Err(FieldIssue::value(
+            field,
+            format!("{name:?}"),
+            format!("no such file ({})", path.display()),
+        ));
+    }
+    Ok(path)
 }
 
 /// Builds `[world]` and checks `[problem]` against it. A robot's files are
@@ -176,30 +204,13 @@ pub(crate) fn build(
         }
         WorldKind::Arm => {
             let spec: ArmWorldSpec = parse(&rest)?;
-            let mut paths = [PathBuf::new(), PathBuf::new()];
-            for (k, (field, name)) in [("world.robot", &spec.robot), ("world.srdf", &spec.srdf)]
-                .into_iter()
-                .enumerate()
-            {
-                let path = folder.join(name);
-                if !path.is_file() {
-                    return Err(FieldIssue::value(
-                        field,
-                        format!("{name:?}"),
-                        format!("no such file ({})", path.display()),
-                    ));
-                }
-                paths[k] = path;
-            }
-            let model = RobotModel::from_files(
-                &paths[0],
-                &paths[1],
+            let model = load_robot(
+                folder,
+                &spec.robot,
+                &spec.srdf,
                 spec.base_link.as_deref(),
                 spec.tip_link.as_deref(),
-            )
-            .map_err(|e| {
-                FieldIssue::value("world.robot", format!("{:?}", spec.robot), e.to_string())
-            })?;
+            )?;
             for (k, name) in spec.support.iter().enumerate() {
                 if !spec
                     .obstacles
@@ -293,7 +304,7 @@ fn configurations(
 }
 
 /// Six joint values, within the limits and free of collision.
-fn checked_joints(
+pub(crate) fn checked_joints(
     field: &str,
     q: &[f64],
     checker: &JointSpaceChecker<6>,
