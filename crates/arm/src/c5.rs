@@ -1135,26 +1135,48 @@ impl C5Fast {
     /// `Σ_j R_j |δ_j|` per capsule (against obstacles) and per pair test
     /// (the joints that move its second shape relative to its first).
     pub fn rates(&self, delta: &[f64; 6]) -> Rates {
-        let mut rates = Rates {
-            cap: [0.0; MAX_CAPS],
-            pair: [0.0; MAX_FAST_PAIRS],
-        };
-        // Joint by joint, every capsule and pair at once (vectorised); only
-        // the pair tests that exist (a third of the slots on the C5).
-        let tests = self.pair_tests.len();
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: `rates_avx2` is safe code compiled for AVX2; calling
+            // it is sound on a CPU with AVX2, which was just detected.
+            return unsafe { self.rates_avx2(delta) };
+        }
+        self.rates_lanes(delta)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn rates_avx2(&self, delta: &[f64; 6]) -> Rates {
+        self.rates_lanes(delta)
+    }
+
+    #[inline(always)]
+    fn rates_lanes(&self, delta: &[f64; 6]) -> Rates {
+        let step: [f64; 6] = std::array::from_fn(|j| delta[j].abs());
+        // Each accumulator stays in a register across the six joints (the
+        // capsules' ten, the pair tests four at a time, only the chunks
+        // that hold tests: a third of the slots on the C5); the sums are
+        // taken in joint order, as a loop over joints outermost would.
+        let mut cap = [0.0; MAX_CAPS];
         for j in 0..6 {
-            let step = delta[j].abs();
             for c in 0..MAX_CAPS {
-                rates.cap[c] += self.cap_arm[j][c] * step;
-            }
-            for (rate, arm) in rates.pair[..tests]
-                .iter_mut()
-                .zip(&self.pair_arm[j][..tests])
-            {
-                *rate += arm * step;
+                cap[c] += self.cap_arm[j][c] * step[j];
             }
         }
-        rates
+        let mut pair = [0.0; MAX_FAST_PAIRS];
+        const CHUNK: usize = 4;
+        let chunks = self.pair_tests.len().div_ceil(CHUNK);
+        for (i, out) in pair.chunks_exact_mut(CHUNK).take(chunks).enumerate() {
+            let mut sum = [0.0; CHUNK];
+            for j in 0..6 {
+                let arm = &self.pair_arm[j][i * CHUNK..(i + 1) * CHUNK];
+                for w in 0..CHUNK {
+                    sum[w] += arm[w] * step[j];
+                }
+            }
+            out.copy_from_slice(&sum);
+        }
+        Rates { cap, pair }
     }
 
     /// The certificate's safe radius of each of the `L` configurations `qs`
@@ -1525,6 +1547,29 @@ mod tests {
                 std::array::from_fn(|j| qs[0][j] + delta[j] * l as f64 / 3.0)
             });
             let rates = fast.rates(&delta);
+            let portable = fast.rates_lanes(&delta);
+            assert_eq!(rates.cap.map(f64::to_bits), portable.cap.map(f64::to_bits));
+            assert_eq!(
+                rates.pair.map(f64::to_bits),
+                portable.pair.map(f64::to_bits)
+            );
+            // The definition, term by term in joint order: Σ_j R_j |δ_j| of
+            // each capsule, and of a pair test's second capsule from the
+            // pair's first moving joint on; the unused slots 0.
+            for c in 0..super::MAX_CAPS {
+                let rate = (0..6).fold(0.0, |r, j| r + fast.cap_arm[j][c] * delta[j].abs());
+                assert_eq!(rates.cap[c].to_bits(), rate.to_bits());
+            }
+            for (i, t) in fast.pair_tests.iter().enumerate() {
+                let from = fast.pairs[t.pair].from_joint;
+                let rate = (from..6).fold(0.0, |r, j| r + fast.cap_arm[j][t.b] * delta[j].abs());
+                assert_eq!(rates.pair[i].to_bits(), rate.to_bits());
+            }
+            assert!(
+                rates.pair[fast.pair_tests.len()..]
+                    .iter()
+                    .all(|&r| r == 0.0)
+            );
             let enough = [1.0 / 3.0; 4];
             let h = fast.safe_radii::<4, 3>(&along, obstacles, &rates, &enough);
             let portable = fast.safe_radii_lanes::<4, 3>(&along, obstacles, &rates, &enough);
