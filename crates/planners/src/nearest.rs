@@ -52,15 +52,7 @@ impl<const N: usize> NearestIndex<N> {
             None => {
                 self.scanned.push((*q, id));
                 if self.scanned.len() >= Self::SCAN_LIMIT {
-                    let mut tree = MutableKdTree::default();
-                    let all = std::mem::take(&mut self.scanned);
-                    for (p, id) in all {
-                        // Ids below the limit fit u32.
-                        if tree.add(&p, id as u32).is_err() {
-                            self.scanned.push((p, id));
-                        }
-                    }
-                    self.tree = Some(tree);
+                    self.tree = Some(self.move_into_tree());
                 }
             }
             Some(tree) => {
@@ -70,6 +62,36 @@ impl<const N: usize> NearestIndex<N> {
             }
         }
         Ok(())
+    }
+
+    /// A k-d tree of every scanned node, emptying the list of all it takes.
+    ///
+    /// One bulk construction (kiddo's median splits) costs less than adding
+    /// the nodes one by one, which splits a full bucket every few adds. When
+    /// the bulk build refuses (over a bucket's worth of nodes share the
+    /// coordinate it would split on) the nodes go in one by one as before,
+    /// and those the tree refuses stay in the list.
+    fn move_into_tree(&mut self) -> MutableKdTree<f64, N> {
+        if let Ok(tree) = MutableKdTree::builder()
+            .with_serial_construction()
+            .build_from_source(
+                &self.scanned,
+                |(p, _), axis| p[axis],
+                // Ids below the limit fit u32.
+                |_, (_, id)| *id as u32,
+            )
+        {
+            self.scanned.clear();
+            return tree;
+        }
+        let mut tree = MutableKdTree::default();
+        let all = std::mem::take(&mut self.scanned);
+        for (p, id) in all {
+            if tree.add(&p, id as u32).is_err() {
+                self.scanned.push((p, id));
+            }
+        }
+        tree
     }
 
     /// The id of the node nearest to `q` and its distance; `None` when empty.
