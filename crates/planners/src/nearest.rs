@@ -25,6 +25,21 @@ pub struct NearestIndex<const N: usize> {
     scanned: Vec<([f64; N], usize)>,
 }
 
+/// The squared distance, summed over the coordinates in order.
+///
+/// The sum starts from the first square rather than from zero: the same bits
+/// (a square is never −0.0, the one value `0.0 + x` changes) and one addition
+/// fewer per scanned node.
+#[inline]
+pub(crate) fn squared_distance<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    let mut d2 = 0.0;
+    for i in 0..N {
+        let d = a[i] - b[i];
+        d2 = if i == 0 { d * d } else { d2 + d * d };
+    }
+    d2
+}
+
 impl<const N: usize> Default for NearestIndex<N> {
     fn default() -> Self {
         Self {
@@ -106,20 +121,25 @@ impl<const N: usize> NearestIndex<N> {
             // kiddo's SquaredEuclidean reports the squared distance.
             (hit.item as usize, hit.distance)
         });
-        let (mut best_id, mut best_d2) = best.unwrap_or((usize::MAX, f64::INFINITY));
-        for (p, id) in &self.scanned {
-            let mut d2 = 0.0;
-            for i in 0..N {
-                let d = p[i] - q[i];
-                d2 += d * d;
+        let mut scanned = self.scanned.as_slice();
+        let (mut best_id, mut best_d2) = match best {
+            Some(hit) => hit,
+            None => {
+                // Without a tree the first scanned node is the first answer,
+                // so the loop below needs no test for "no answer yet".
+                let ((p, id), rest) = scanned.split_first()?;
+                scanned = rest;
+                (*id, squared_distance(p, q))
             }
-            // Strictly nearer only, so ties keep the earlier answer; an
-            // empty index keeps `usize::MAX` and answers `None`.
-            if d2 < best_d2 || best_id == usize::MAX {
+        };
+        for (p, id) in scanned {
+            let d2 = squared_distance(p, q);
+            // Strictly nearer only, so ties keep the earlier answer.
+            if d2 < best_d2 {
                 (best_id, best_d2) = (*id, d2);
             }
         }
-        (best_id != usize::MAX).then(|| (best_id, best_d2.sqrt()))
+        Some((best_id, best_d2.sqrt()))
     }
 
     /// Calls `visit(id, distance)` for every node within `radius` of `q`

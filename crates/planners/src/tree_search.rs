@@ -17,24 +17,13 @@ use fieldtree_sampling::GoalBiasedSampler;
 use rand::Rng;
 
 use crate::guidance::Guidance;
-use crate::nearest::NearestIndex;
+use crate::nearest::{NearestIndex, squared_distance};
 
 pub(crate) struct Growth<G> {
     pub step: f64,
     pub goal_sample_rate: f64,
     pub goal_region: f64,
     pub guidance: G,
-}
-
-/// The squared distance as the nearest-neighbour index computes it.
-#[inline]
-fn squared_distance<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
-    let mut d2 = 0.0;
-    for i in 0..N {
-        let d = a[i] - b[i];
-        d2 += d * d;
-    }
-    d2
 }
 
 /// `from` moved at most `step` toward `to`.
