@@ -63,8 +63,10 @@ impl<G> Growth<G> {
         let mut nearest_goal = (0usize, squared_distance(&problem.start, &goal));
 
         // A start already within reach of the goal needs no search.
-        if let Some(solution) = self.try_goal(world, &mut tree, 0, goal, &mut stats, &clock) {
-            return Ok(solution);
+        if self.within_goal_region(nearest_goal.1) {
+            if let Some(solution) = self.try_goal(world, &mut tree, 0, goal, &mut stats, &clock) {
+                return Ok(solution);
+            }
         }
 
         for iteration in 1..=budget.max_iterations {
@@ -102,14 +104,30 @@ impl<G> Growth<G> {
             if to_goal < nearest_goal.1 {
                 nearest_goal = (id, to_goal);
             }
-            if let Some(solution) = self.try_goal(world, &mut tree, id, goal, &mut stats, &clock) {
-                return Ok(solution);
+            if self.within_goal_region(to_goal) {
+                if let Some(solution) =
+                    self.try_goal(world, &mut tree, id, goal, &mut stats, &clock)
+                {
+                    return Ok(solution);
+                }
             }
         }
         Err(PlanError::IterationsExhausted { stats, tree })
     }
 
-    /// If node `id` is within the goal region and sees the goal, the finished
+    /// Whether a node whose squared distance to the goal is `to_goal` lies
+    /// within the goal region. The root of `to_goal` has the bits of
+    /// `vector::distance` (the same squares summed in the same order), so the
+    /// squared distance the loop keeps for the goal sample decides this too,
+    /// without a second distance.
+    #[inline]
+    fn within_goal_region(&self, to_goal: f64) -> bool {
+        // Written as the negation of "at or beyond", so a NaN goes on to
+        // the motion check as before.
+        !(to_goal.sqrt() >= self.goal_region)
+    }
+
+    /// If node `id` (within the goal region) sees the goal, the finished
     /// solution; the goal becomes the last node, so the path ends on it exactly.
     fn try_goal<const N: usize, W: MotionValidity<N> + ?Sized>(
         &self,
@@ -121,9 +139,6 @@ impl<G> Growth<G> {
         clock: &Clock,
     ) -> Option<Solution<N>> {
         let q = tree.nodes[id];
-        if vector::distance(&q, &goal) >= self.goal_region {
-            return None;
-        }
         stats.collision_checks += 1;
         if !world.motion_valid(&q, &goal) {
             return None;
