@@ -51,10 +51,17 @@ impl<const N: usize> Default for NearestIndex<N> {
 }
 
 impl<const N: usize> NearestIndex<N> {
-    /// Nodes below which the index scans instead of querying its k-d tree:
-    /// where the two cost the same on 2-D maps (about 100 points in the
-    /// `nearest_small_trees` bench), rounded down.
-    pub const SCAN_LIMIT: usize = 64;
+    /// Nodes below which the index scans instead of querying its k-d tree.
+    ///
+    /// A query and a scan cost the same near 100 points on 2-D maps (the
+    /// `nearest_small_trees` bench), but the tree also costs its insertions
+    /// (about 475 instructions an add in kiddo 6.3, most of it bucket splits)
+    /// and its bulk construction at the limit, which the scan does not. Over
+    /// `maps_profile`'s seeds 1–1000, 96 against 64 takes 3.8 % off RRT's
+    /// instructions on Environment A (whose median solve ends near 95 nodes)
+    /// and 1.9 % off RRT-Connect's on B, and adds 0.25 % on RRT on B and 0.1 %
+    /// on RRT-Connect on A; 128 adds 2.2 % on RRT on B (docs/performance.md).
+    pub const SCAN_LIMIT: usize = 96;
 
     /// Adds node `id` at `q`.
     ///
