@@ -63,10 +63,10 @@ impl<G> Growth<G> {
         let mut nearest_goal = (0usize, squared_distance(&problem.start, &goal));
 
         // A start already within reach of the goal needs no search.
-        if self.within_goal_region(nearest_goal.1) {
-            if let Some(solution) = self.try_goal(world, &mut tree, 0, goal, &mut stats, &clock) {
-                return Ok(solution);
-            }
+        if !self.beyond_goal_region(nearest_goal.1)
+            && let Some(solution) = self.try_goal(world, &mut tree, 0, goal, &mut stats, &clock)
+        {
+            return Ok(solution);
         }
 
         for iteration in 1..=budget.max_iterations {
@@ -104,27 +104,25 @@ impl<G> Growth<G> {
             if to_goal < nearest_goal.1 {
                 nearest_goal = (id, to_goal);
             }
-            if self.within_goal_region(to_goal) {
-                if let Some(solution) =
+            if !self.beyond_goal_region(to_goal)
+                && let Some(solution) =
                     self.try_goal(world, &mut tree, id, goal, &mut stats, &clock)
-                {
-                    return Ok(solution);
-                }
+            {
+                return Ok(solution);
             }
         }
         Err(PlanError::IterationsExhausted { stats, tree })
     }
 
-    /// Whether a node whose squared distance to the goal is `to_goal` lies
-    /// within the goal region. The root of `to_goal` has the bits of
+    /// Whether a node whose squared distance to the goal is `to_goal` lies at
+    /// or beyond the goal region's edge. The root of `to_goal` has the bits of
     /// `vector::distance` (the same squares summed in the same order), so the
     /// squared distance the loop keeps for the goal sample decides this too,
-    /// without a second distance.
+    /// without a second distance. Callers negate it, so a NaN goes on to the
+    /// motion check as before.
     #[inline]
-    fn within_goal_region(&self, to_goal: f64) -> bool {
-        // Written as the negation of "at or beyond", so a NaN goes on to
-        // the motion check as before.
-        !(to_goal.sqrt() >= self.goal_region)
+    fn beyond_goal_region(&self, to_goal: f64) -> bool {
+        to_goal.sqrt() >= self.goal_region
     }
 
     /// If node `id` (within the goal region) sees the goal, the finished
