@@ -29,7 +29,14 @@ pub(crate) struct Growth<G> {
 /// `from` moved at most `step` toward `to`.
 #[inline]
 pub(crate) fn steer<const N: usize>(from: &[f64; N], to: &[f64; N], step: f64) -> [f64; N] {
-    let d = vector::distance(from, to);
+    steer_known(from, to, vector::distance(from, to), step)
+}
+
+/// [`steer`] given `d`, the distance from `from` to `to` with the bits of
+/// `vector::distance` (the root of the squares summed in order, as
+/// [`NearestIndex::nearest`] and kiddo's `SquaredEuclidean` sum them).
+#[inline]
+fn steer_known<const N: usize>(from: &[f64; N], to: &[f64; N], d: f64, step: f64) -> [f64; N] {
     if d <= step {
         *to
     } else {
@@ -79,16 +86,18 @@ impl<G> Growth<G> {
             }
             let q_rand = sampler.sample_tagged(rng).0;
             let target = self.guidance.target(world, &q_rand, &goal, self.step);
-            let near_id = if target == goal {
-                nearest_goal.0
+            // The nearest node and its distance to the target, which steering
+            // then need not compute again.
+            let (near_id, near_distance) = if target == goal {
+                (nearest_goal.0, nearest_goal.1.sqrt())
             } else {
-                let Some((id, _)) = index.nearest(&target) else {
+                let Some(hit) = index.nearest(&target) else {
                     unreachable!("the index always holds the root");
                 };
-                id
+                hit
             };
             let near = tree.nodes[near_id];
-            let q_new = steer(&near, &target, self.step);
+            let q_new = steer_known(&near, &target, near_distance, self.step);
             let accepted = if q_new == near {
                 None
             } else {
