@@ -25,6 +25,21 @@ pub struct NearestIndex<const N: usize> {
     scanned: Vec<([f64; N], usize)>,
 }
 
+/// The squared distance, summed over the coordinates in order.
+///
+/// The sum starts from the first square rather than from zero: the same bits
+/// (a square is never −0.0, the one value `0.0 + x` changes) and one addition
+/// fewer per scanned node.
+#[inline]
+pub(crate) fn squared_distance<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    let mut d2 = 0.0;
+    for i in 0..N {
+        let d = a[i] - b[i];
+        d2 = if i == 0 { d * d } else { d2 + d * d };
+    }
+    d2
+}
+
 impl<const N: usize> Default for NearestIndex<N> {
     fn default() -> Self {
         Self {
@@ -36,10 +51,17 @@ impl<const N: usize> Default for NearestIndex<N> {
 }
 
 impl<const N: usize> NearestIndex<N> {
-    /// Nodes below which the index scans instead of querying its k-d tree:
-    /// where the two cost the same on 2-D maps (about 100 points in the
-    /// `nearest_small_trees` bench), rounded down.
-    pub const SCAN_LIMIT: usize = 64;
+    /// Nodes below which the index scans instead of querying its k-d tree.
+    ///
+    /// A query and a scan cost the same near 100 points on 2-D maps (the
+    /// `nearest_small_trees` bench), but the tree also costs its insertions
+    /// (about 475 instructions an add in kiddo 6.3, most of it bucket splits)
+    /// and its bulk construction at the limit, which the scan does not. Over
+    /// `maps_profile`'s seeds 1–1000, 96 against 64 takes 3.8 % off RRT's
+    /// instructions on Environment A (whose median solve ends near 95 nodes)
+    /// and 1.9 % off RRT-Connect's on B, and adds 0.25 % on RRT on B and 0.1 %
+    /// on RRT-Connect on A; 128 adds 2.2 % on RRT on B (docs/performance.md).
+    pub const SCAN_LIMIT: usize = 96;
 
     /// Adds node `id` at `q`.
     ///
@@ -52,15 +74,7 @@ impl<const N: usize> NearestIndex<N> {
             None => {
                 self.scanned.push((*q, id));
                 if self.scanned.len() >= Self::SCAN_LIMIT {
-                    let mut tree = MutableKdTree::default();
-                    let all = std::mem::take(&mut self.scanned);
-                    for (p, id) in all {
-                        // Ids below the limit fit u32.
-                        if tree.add(&p, id as u32).is_err() {
-                            self.scanned.push((p, id));
-                        }
-                    }
-                    self.tree = Some(tree);
+                    self.tree = Some(self.move_into_tree());
                 }
             }
             Some(tree) => {
@@ -70,6 +84,36 @@ impl<const N: usize> NearestIndex<N> {
             }
         }
         Ok(())
+    }
+
+    /// A k-d tree of every scanned node, emptying the list of all it takes.
+    ///
+    /// One bulk construction (kiddo's median splits) costs less than adding
+    /// the nodes one by one, which splits a full bucket every few adds. When
+    /// the bulk build refuses (over a bucket's worth of nodes share the
+    /// coordinate it would split on) the nodes go in one by one as before,
+    /// and those the tree refuses stay in the list.
+    fn move_into_tree(&mut self) -> MutableKdTree<f64, N> {
+        if let Ok(tree) = MutableKdTree::builder()
+            .with_serial_construction()
+            .build_from_source(
+                &self.scanned,
+                |(p, _), axis| p[axis],
+                // Ids below the limit fit u32.
+                |_, (_, id)| *id as u32,
+            )
+        {
+            self.scanned.clear();
+            return tree;
+        }
+        let mut tree = MutableKdTree::default();
+        let all = std::mem::take(&mut self.scanned);
+        for (p, id) in all {
+            if tree.add(&p, id as u32).is_err() {
+                self.scanned.push((p, id));
+            }
+        }
+        tree
     }
 
     /// The id of the node nearest to `q` and its distance; `None` when empty.
@@ -84,20 +128,25 @@ impl<const N: usize> NearestIndex<N> {
             // kiddo's SquaredEuclidean reports the squared distance.
             (hit.item as usize, hit.distance)
         });
-        let (mut best_id, mut best_d2) = best.unwrap_or((usize::MAX, f64::INFINITY));
-        for (p, id) in &self.scanned {
-            let mut d2 = 0.0;
-            for i in 0..N {
-                let d = p[i] - q[i];
-                d2 += d * d;
+        let mut scanned = self.scanned.as_slice();
+        let (mut best_id, mut best_d2) = match best {
+            Some(hit) => hit,
+            None => {
+                // Without a tree the first scanned node is the first answer,
+                // so the loop below needs no test for "no answer yet".
+                let ((p, id), rest) = scanned.split_first()?;
+                scanned = rest;
+                (*id, squared_distance(p, q))
             }
-            // Strictly nearer only, so ties keep the earlier answer; an
-            // empty index keeps `usize::MAX` and answers `None`.
-            if d2 < best_d2 || best_id == usize::MAX {
+        };
+        for (p, id) in scanned {
+            let d2 = squared_distance(p, q);
+            // Strictly nearer only, so ties keep the earlier answer.
+            if d2 < best_d2 {
                 (best_id, best_d2) = (*id, d2);
             }
         }
-        (best_id != usize::MAX).then(|| (best_id, best_d2.sqrt()))
+        Some((best_id, best_d2.sqrt()))
     }
 
     /// Calls `visit(id, distance)` for every node within `radius` of `q`

@@ -17,7 +17,7 @@ use fieldtree_sampling::GoalBiasedSampler;
 use rand::Rng;
 
 use crate::guidance::Guidance;
-use crate::nearest::NearestIndex;
+use crate::nearest::{NearestIndex, squared_distance};
 
 pub(crate) struct Growth<G> {
     pub step: f64,
@@ -26,21 +26,17 @@ pub(crate) struct Growth<G> {
     pub guidance: G,
 }
 
-/// The squared distance as the nearest-neighbour index computes it.
-#[inline]
-fn squared_distance<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
-    let mut d2 = 0.0;
-    for i in 0..N {
-        let d = a[i] - b[i];
-        d2 += d * d;
-    }
-    d2
-}
-
 /// `from` moved at most `step` toward `to`.
 #[inline]
 pub(crate) fn steer<const N: usize>(from: &[f64; N], to: &[f64; N], step: f64) -> [f64; N] {
-    let d = vector::distance(from, to);
+    steer_known(from, to, vector::distance(from, to), step)
+}
+
+/// [`steer`] given `d`, the distance from `from` to `to` with the bits of
+/// `vector::distance` (the root of the squares summed in order, as
+/// [`NearestIndex::nearest`] and kiddo's `SquaredEuclidean` sum them).
+#[inline]
+fn steer_known<const N: usize>(from: &[f64; N], to: &[f64; N], d: f64, step: f64) -> [f64; N] {
     if d <= step {
         *to
     } else {
@@ -74,7 +70,9 @@ impl<G> Growth<G> {
         let mut nearest_goal = (0usize, squared_distance(&problem.start, &goal));
 
         // A start already within reach of the goal needs no search.
-        if let Some(solution) = self.try_goal(world, &mut tree, 0, goal, &mut stats, &clock) {
+        if !self.beyond_goal_region(nearest_goal.1)
+            && let Some(solution) = self.try_goal(world, &mut tree, 0, goal, &mut stats, &clock)
+        {
             return Ok(solution);
         }
 
@@ -88,16 +86,18 @@ impl<G> Growth<G> {
             }
             let q_rand = sampler.sample_tagged(rng).0;
             let target = self.guidance.target(world, &q_rand, &goal, self.step);
-            let near_id = if target == goal {
-                nearest_goal.0
+            // The nearest node and its distance to the target, which steering
+            // then need not compute again.
+            let (near_id, near_distance) = if target == goal {
+                (nearest_goal.0, nearest_goal.1.sqrt())
             } else {
-                let Some((id, _)) = index.nearest(&target) else {
+                let Some(hit) = index.nearest(&target) else {
                     unreachable!("the index always holds the root");
                 };
-                id
+                hit
             };
             let near = tree.nodes[near_id];
-            let q_new = steer(&near, &target, self.step);
+            let q_new = steer_known(&near, &target, near_distance, self.step);
             let accepted = if q_new == near {
                 None
             } else {
@@ -113,14 +113,28 @@ impl<G> Growth<G> {
             if to_goal < nearest_goal.1 {
                 nearest_goal = (id, to_goal);
             }
-            if let Some(solution) = self.try_goal(world, &mut tree, id, goal, &mut stats, &clock) {
+            if !self.beyond_goal_region(to_goal)
+                && let Some(solution) =
+                    self.try_goal(world, &mut tree, id, goal, &mut stats, &clock)
+            {
                 return Ok(solution);
             }
         }
         Err(PlanError::IterationsExhausted { stats, tree })
     }
 
-    /// If node `id` is within the goal region and sees the goal, the finished
+    /// Whether a node whose squared distance to the goal is `to_goal` lies at
+    /// or beyond the goal region's edge. The root of `to_goal` has the bits of
+    /// `vector::distance` (the same squares summed in the same order), so the
+    /// squared distance the loop keeps for the goal sample decides this too,
+    /// without a second distance. Callers negate it, so a NaN goes on to the
+    /// motion check as before.
+    #[inline]
+    fn beyond_goal_region(&self, to_goal: f64) -> bool {
+        to_goal.sqrt() >= self.goal_region
+    }
+
+    /// If node `id` (within the goal region) sees the goal, the finished
     /// solution; the goal becomes the last node, so the path ends on it exactly.
     fn try_goal<const N: usize, W: MotionValidity<N> + ?Sized>(
         &self,
@@ -132,9 +146,6 @@ impl<G> Growth<G> {
         clock: &Clock,
     ) -> Option<Solution<N>> {
         let q = tree.nodes[id];
-        if vector::distance(&q, &goal) >= self.goal_region {
-            return None;
-        }
         stats.collision_checks += 1;
         if !world.motion_valid(&q, &goal) {
             return None;
