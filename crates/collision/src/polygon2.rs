@@ -104,38 +104,30 @@ impl ConvexObstacle<2> for Polygon2 {
             .all(|(n, c)| n[0] * p[0] + n[1] * p[1] <= *c)
     }
 
-    /// Cyrus–Beck clipping of the segment against the edge half-planes: the
-    /// segment touches the polygon iff the clipped parameter interval is
-    /// non-empty.
+    /// Separating axes, without a division: the segment misses the polygon
+    /// iff both its ends lie strictly outside one edge's half-plane, or every
+    /// vertex lies strictly on one side of the segment's line. (If the line
+    /// crosses the polygon but the segment stops short of it, the edge where
+    /// the line enters, on the side of the segment, has the whole segment
+    /// strictly outside it; if the line misses, the vertices are on one
+    /// side; a segment meeting the polygon passes both tests.) Cyrus–Beck
+    /// clipping answers the same with a division per edge, whose latency
+    /// was most of an exact motion check on Environment A.
     #[inline]
     fn intersects_segment(&self, a: &[f64; 2], b: &[f64; 2]) -> bool {
-        let d = [b[0] - a[0], b[1] - a[1]];
-        let (mut t_enter, mut t_exit) = (0.0_f64, 1.0_f64);
         for (n, c) in &self.half_planes {
-            let slack = c - (n[0] * a[0] + n[1] * a[1]);
-            let rate = n[0] * d[0] + n[1] * d[1];
-            if rate == 0.0 {
-                if slack < 0.0 {
-                    return false;
-                }
-            } else {
-                // Plain comparisons, not `f64::min`'s NaN handling: `t` is
-                // never NaN (finite over non-zero), and this loop is most of
-                // an exact motion check on Environment B's prisms.
-                let t = slack / rate;
-                if rate > 0.0 {
-                    if t < t_exit {
-                        t_exit = t;
-                    }
-                } else if t > t_enter {
-                    t_enter = t;
-                }
-                if t_enter > t_exit {
-                    return false;
-                }
+            if n[0] * a[0] + n[1] * a[1] > *c && n[0] * b[0] + n[1] * b[1] > *c {
+                return false;
             }
         }
-        true
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let (mut below, mut above) = (false, false);
+        for v in &self.vertices {
+            let side = d[0] * (v[1] - a[1]) - d[1] * (v[0] - a[0]);
+            below |= side <= 0.0;
+            above |= side >= 0.0;
+        }
+        below && above
     }
 
     /// On the half-planes directly: the repulsive field asks this for every

@@ -317,3 +317,52 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// The separating-axis segment test against parry's segment–polygon
+    /// distance, on segments aimed at the obstacles' vertices and edges so
+    /// that near misses and grazes are common: a segment parry finds apart
+    /// must be free, one it finds crossing must be blocked, and only within
+    /// 1e-9 of touching may the two differ.
+    #[test]
+    fn segment_test_matches_parry(
+        obstacle in 0..2usize, corner in 0..4usize, along in 0.0..1.0f64,
+        offset in -0.5..0.5f64, angle in 0.0..std::f64::consts::TAU, length in 0.0..60.0f64,
+        back in 0.0..1.0f64,
+    ) {
+        use fieldtree_collision::ConvexObstacle;
+        use parry2d_f64::math::{Pose, Vector};
+        use parry2d_f64::shape::Segment;
+        let w = triangle_and_rotated_square();
+        let o = &w.obstacles()[obstacle];
+        let v = o.vertices();
+        let (p, q) = (v[corner % v.len()], v[(corner + 1) % v.len()]);
+        // A point on an edge, nudged off it by up to half a unit.
+        let (ex, ey) = (q[0] - p[0], q[1] - p[1]);
+        let norm = (ex * ex + ey * ey).sqrt();
+        let target = [
+            p[0] + along * ex + offset * ey / norm,
+            p[1] + along * ey - offset * ex / norm,
+        ];
+        let (dx, dy) = (angle.cos() * length, angle.sin() * length);
+        let a = [target[0] - back * dx, target[1] - back * dy];
+        let b = [target[0] + (1.0 - back) * dx, target[1] + (1.0 - back) * dy];
+        let ours = o.intersects_segment(&a, &b);
+        let segment = Segment::new(Vector::new(a[0], a[1]), Vector::new(b[0], b[1]));
+        let apart = parry2d_f64::query::distance(&Pose::IDENTITY, &segment, &Pose::IDENTITY, o.shape())
+            .expect("parry measures segment-polygon distance")
+            .distance;
+        if apart > 1e-9 {
+            prop_assert!(!ours, "parry: {apart} apart; ours: touching ({a:?}-{b:?})");
+        } else if apart == 0.0 {
+            let touching = parry2d_f64::query::intersection_test(
+                &Pose::IDENTITY, &segment, &Pose::IDENTITY, o.shape(),
+            )
+            .expect("parry tests segment-polygon intersection")
+            .intersecting;
+            prop_assert!(!touching || ours, "parry: crossing; ours: apart ({a:?}-{b:?})");
+        }
+    }
+}
