@@ -128,24 +128,47 @@ impl<const N: usize> NearestIndex<N> {
             // kiddo's SquaredEuclidean reports the squared distance.
             (hit.item as usize, hit.distance)
         });
-        let mut scanned = self.scanned.as_slice();
-        let (mut best_id, mut best_d2) = match best {
-            Some(hit) => hit,
-            None => {
-                // Without a tree the first scanned node is the first answer,
-                // so the loop below needs no test for "no answer yet".
-                let ((p, id), rest) = scanned.split_first()?;
-                scanned = rest;
-                (*id, squared_distance(p, q))
+        // Two running minima, over the even and the odd nodes, so one
+        // node's compare-and-keep does not wait for the previous one's: that
+        // dependency chain was most of the scan's time (wall time a third
+        // less for RRT on Environment A; four minima in a loop over an array
+        // were slower than one). Each keeps its earliest minimum, and the
+        // merge the earlier of equal ones, so ties still go to the earliest
+        // node.
+        let mut even = (f64::INFINITY, usize::MAX);
+        let mut odd = (f64::INFINITY, usize::MAX);
+        let mut pairs = self.scanned.chunks_exact(2);
+        for (k, pair) in pairs.by_ref().enumerate() {
+            let d0 = squared_distance(&pair[0].0, q);
+            let d1 = squared_distance(&pair[1].0, q);
+            if d0 < even.0 {
+                even = (d0, 2 * k);
             }
-        };
-        for (p, id) in scanned {
-            let d2 = squared_distance(p, q);
-            // Strictly nearer only, so ties keep the earlier answer.
-            if d2 < best_d2 {
-                (best_id, best_d2) = (*id, d2);
+            if d1 < odd.0 {
+                odd = (d1, 2 * k + 1);
             }
         }
+        if let [(p, _)] = pairs.remainder() {
+            let d2 = squared_distance(p, q);
+            if d2 < even.0 {
+                even = (d2, self.scanned.len() - 1);
+            }
+        }
+        let nearest_scanned = if odd.0 < even.0 || (odd.0 == even.0 && odd.1 < even.1) {
+            odd
+        } else {
+            even
+        };
+        let scanned_wins =
+            nearest_scanned.1 != usize::MAX && best.is_none_or(|(_, d2)| nearest_scanned.0 < d2);
+        let (best_id, best_d2) = if scanned_wins {
+            (self.scanned[nearest_scanned.1].1, nearest_scanned.0)
+        } else if let Some(hit) = best {
+            hit
+        } else {
+            // Only NaN distances: the first node, as a plain scan gives.
+            (self.scanned.first()?.1, f64::NAN)
+        };
         Some((best_id, best_d2.sqrt()))
     }
 
@@ -238,6 +261,22 @@ mod tests {
         small.insert(&[1.0, 0.0], 0).unwrap();
         small.insert(&[-1.0, 0.0], 1).unwrap();
         assert_eq!(small.nearest(&[0.0, 0.0]), Some((0, 1.0)));
+        // Also when the earliest of the tied nodes is an odd one (the scan
+        // keeps the even and the odd nodes' minima apart).
+        let mut odd_first = NearestIndex::<2>::default();
+        for (i, p) in [[5.0, 0.0], [0.0, 1.0], [0.0, -1.0], [1.0, 0.0]]
+            .iter()
+            .enumerate()
+        {
+            odd_first.insert(p, 10 + i).unwrap();
+        }
+        assert_eq!(odd_first.nearest(&[0.0, 0.0]), Some((11, 1.0)));
+        odd_first.insert(&[0.0, 0.5], 20).unwrap();
+        assert_eq!(
+            odd_first.nearest(&[0.0, 0.0]),
+            Some((20, 0.5)),
+            "the last, unpaired node"
+        );
     }
 
     #[test]
