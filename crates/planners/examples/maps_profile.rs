@@ -5,7 +5,8 @@
 //!
 //! `cargo run --release -p fieldtree-planners --example maps_profile -- <what>`,
 //! `<what>` one of `build` (the maps only: subtract it from the others),
-//! `rrt_a`, `rrt_b`, `connect_a`, `connect_b`. It also prints a digest of
+//! `rrt_a`, `rrt_b`, `connect_a`, `connect_b`, and RRT at the race's short
+//! range of 20 px, `rrt_a20`, `rrt_b20`. It also prints a digest of
 //! every returned path, bit for bit, so a speed change can be shown to leave
 //! the answers alone.
 
@@ -26,6 +27,12 @@ fn main() {
     let maps = [common::config_world("env_a"), common::config_world("env_b")];
     let rrt = Rrt::new(RrtParams {
         step: 50.0,
+        goal_sample_rate: 0.15,
+        goal_region: 60.0,
+    })
+    .unwrap();
+    let rrt_short = Rrt::new(RrtParams {
+        step: 20.0,
         goal_sample_rate: 0.15,
         goal_region: 60.0,
     })
@@ -69,13 +76,20 @@ fn main() {
         "rrt_a" | "rrt_b" => run(usize::from(what == "rrt_b"), &|p, rng| {
             black_box(rrt.solve(p, rng, &budget)).ok().map(|s| s.path)
         }),
+        "rrt_a20" | "rrt_b20" => run(usize::from(what == "rrt_b20"), &|p, rng| {
+            black_box(rrt_short.solve(p, rng, &budget))
+                .ok()
+                .map(|s| s.path)
+        }),
         "connect_a" | "connect_b" => run(usize::from(what == "connect_b"), &|p, rng| {
             black_box(connect.solve(p, rng, &budget))
                 .ok()
                 .map(|s| s.path)
         }),
         other => {
-            eprintln!("unknown workload {other:?}: build, rrt_a, rrt_b, connect_a or connect_b");
+            eprintln!(
+                "unknown workload {other:?}: build, rrt_a, rrt_b, rrt_a20, rrt_b20, connect_a or connect_b"
+            );
             std::process::exit(2);
         }
     }

@@ -57,11 +57,16 @@ impl<const N: usize> NearestIndex<N> {
     /// `nearest_small_trees` bench), but the tree also costs its insertions
     /// (about 475 instructions an add in kiddo 6.3, most of it bucket splits)
     /// and its bulk construction at the limit, which the scan does not. Over
-    /// `maps_profile`'s seeds 1–1000, 96 against 64 takes 3.8 % off RRT's
+    /// `maps_profile`'s seeds 1–1000, 96 against 64 took 3.8 % off RRT's
     /// instructions on Environment A (whose median solve ends near 95 nodes)
-    /// and 1.9 % off RRT-Connect's on B, and adds 0.25 % on RRT on B and 0.1 %
-    /// on RRT-Connect on A; 128 adds 2.2 % on RRT on B (docs/performance.md).
-    pub const SCAN_LIMIT: usize = 96;
+    /// and 1.9 % off RRT-Connect's on B. Since the scan keeps two running
+    /// minima its nodes cost less time than their instructions say, and in
+    /// wall time (median solve, the two builds alternated) 128 against 96 is
+    /// −9 % for RRT on A and −6.5 % on B at 50 px, −4.5 % and −2.5 % at 20 px,
+    /// and level for RRT-Connect; 256 was no better on A at 50 px, better on
+    /// B (−13 %), but a 256-node scan costs more than a k-d tree query, which
+    /// larger trees (the 20 px runs) would pay on every iteration.
+    pub const SCAN_LIMIT: usize = 128;
 
     /// Adds node `id` at `q`.
     ///
