@@ -71,11 +71,23 @@ fn main() {
             .unwrap();
             let budget = Budget::iterations(4000);
             let mut solved = 0;
+            // FNV-1a over every solved path's waypoint bits: a change of
+            // any answer of the motion check changes some path, so equal
+            // digests before and after a change of the checker say its
+            // answers on this workload stayed the same.
+            let mut digest = 0xcbf2_9ce4_8422_2325u64;
+            let mut waypoints = 0;
             for seed in 1..=100 {
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                solved += usize::from(connect.solve(&problem, &mut rng, &budget).is_ok());
+                if let Ok(solution) = connect.solve(&problem, &mut rng, &budget) {
+                    solved += 1;
+                    waypoints += solution.path.len();
+                    for x in solution.path.iter().flatten() {
+                        digest = (digest ^ x.to_bits()).wrapping_mul(0x0100_0000_01b3);
+                    }
+                }
             }
-            eprintln!("{solved}/100 solved");
+            eprintln!("{solved}/100 solved, {waypoints} waypoints, path digest {digest:016x}");
             100
         }
         other => {
