@@ -598,14 +598,15 @@ impl<const N: usize> JointSpaceChecker<N> {
             return false;
         }
         let at = |t: f64| -> [f64; N] { std::array::from_fn(|i| a[i] + t * (b[i] - a[i])) };
-        let finite = a.iter().chain(b).all(|v| v.is_finite());
+        // Both ends within the limits are finite: the build refuses
+        // unbounded joints, and NaN is within no limit.
         // `enough[l]`: a radius that covers the pieces on either side of
         // lane l's point (their width). The fast path stops looking for a
         // smaller radius there, so every test whose cheap lower bound
         // already clears it skips its exact kernel; the pieces covered are
         // the same as with the exact radius.
         match (&self.fast, self.path) {
-            (Some(fast), CheckPath::Fast) if finite => {
+            (Some(fast), CheckPath::Fast) => {
                 let delta: [f64; N] = std::array::from_fn(|i| b[i] - a[i]);
                 let rates = fast.rates(&Self::as6(&delta));
                 // The lanes' FK and end points together, then their radii
@@ -644,6 +645,15 @@ impl<const N: usize> JointSpaceChecker<N> {
         if h.iter().any(|&x| !is_positive(x)) {
             return false;
         }
+        let sorted = [(0.0, h[0]), (ts[2], h[2]), (ts[3], h[3]), (1.0, h[1])];
+        // Most motions the first batch covers whole: no pieces to cut, so
+        // no need of the thread's stack either.
+        if sorted
+            .windows(2)
+            .all(|w| overlap(w[0].1, w[1].1, w[1].0 - w[0].0))
+        {
+            return true;
+        }
         // Uncovered pieces (t0, h0, t1, h1), depth first, on this thread's
         // reused stack (allocated once; never cleared element by element).
         const CAPACITY: usize = 256;
@@ -651,7 +661,6 @@ impl<const N: usize> JointSpaceChecker<N> {
             let mut stack = cell.borrow_mut();
             stack.clear();
             stack.reserve(CAPACITY);
-            let sorted = [(0.0, h[0]), (ts[2], h[2]), (ts[3], h[3]), (1.0, h[1])];
             for w in sorted.windows(2) {
                 let ((t0, h0), (t1, h1)) = (w[0], w[1]);
                 if !overlap(h0, h1, t1 - t0) {
