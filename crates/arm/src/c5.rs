@@ -118,6 +118,26 @@ struct PairTest {
     base_centre: V4,
 }
 
+/// A pair test of two capsules as the safe radii cull it.
+#[derive(Debug, Clone, Copy)]
+struct CapPairCull {
+    /// Index into the pair tests (and their rates).
+    test: usize,
+    a: usize,
+    b: usize,
+    reach: f64,
+}
+
+/// A pair test of a base shape and a capsule as the safe radii cull it.
+#[derive(Debug, Clone, Copy)]
+struct BasePairCull {
+    test: usize,
+    b: usize,
+    reach: f64,
+    /// The base shape's bounding-sphere centre.
+    centre: V4,
+}
+
 /// Lanes of one 3-vector: `[coordinate][lane]`, with `K` = 3 coordinates,
 /// or 4 with a fourth that stays 0: with one lane (`L = 1`) the coordinate
 /// loops are then one 4-wide vector operation each (the fourth coordinate
@@ -274,6 +294,9 @@ pub(crate) struct C5Fast {
     apart_everywhere: Vec<bool>,
     obstacle_tests: Vec<ObstacleTest>,
     pair_tests: Vec<PairTest>,
+    /// The pair tests split by kind, in their order, for the safe radii.
+    cap_pair_culls: Vec<CapPairCull>,
+    base_pair_culls: Vec<BasePairCull>,
     /// Per pair test, the lever arms of its moving side per joint (zero for
     /// the joints that move both shapes rigidly), `[joint][test]`.
     pair_arm: [[f64; MAX_FAST_PAIRS]; 6],
@@ -717,6 +740,8 @@ impl C5Fast {
             apart_everywhere: Vec::new(),
             obstacle_tests: Vec::new(),
             pair_tests: Vec::new(),
+            cap_pair_culls: Vec::new(),
+            base_pair_culls: Vec::new(),
             pair_arm: [[0.0; MAX_FAST_PAIRS]; 6],
         };
         fast.apart_everywhere = fast.pairs_apart_everywhere(lower, upper);
@@ -858,6 +883,20 @@ impl C5Fast {
         for (i, t) in self.pair_tests.iter().enumerate() {
             for j in self.pairs[t.pair].from_joint..6 {
                 self.pair_arm[j][i] = self.cap_arm[j][t.b];
+            }
+            match t.a {
+                Side::Cap(a) => self.cap_pair_culls.push(CapPairCull {
+                    test: i,
+                    a,
+                    b: t.b,
+                    reach: t.reach,
+                }),
+                Side::Base(_) => self.base_pair_culls.push(BasePairCull {
+                    test: i,
+                    b: t.b,
+                    reach: t.reach,
+                    centre: t.base_centre,
+                }),
             }
         }
     }
@@ -1300,53 +1339,74 @@ impl C5Fast {
                 }
             }
         }
+        // The pair tests, those of two capsules and those of a base shape
+        // apart (no branch on the kind per test): in any order the radius
+        // ends the same, as for the obstacle tests.
         let mid = Self::midpoints(e);
-        for (i, t) in self.pair_tests.iter().enumerate() {
-            let s = rates.pair[i];
-            let b = t.b;
+        for t in &self.cap_pair_culls {
+            let (s, a, b) = (rates.pair[t.test], t.a, t.b);
             let mut d2 = [0.0; L];
-            match t.a {
-                Side::Cap(a) => {
-                    for k in 0..K {
-                        for l in 0..L {
-                            let g = mid[b][k][l] - mid[a][k][l];
-                            d2[l] += g * g;
-                        }
-                    }
-                }
-                Side::Base(_) => {
-                    let centre = &t.base_centre;
-                    for k in 0..K {
-                        for l in 0..L {
-                            let g = mid[b][k][l] - centre[k];
-                            d2[l] += g * g;
-                        }
-                    }
+            for k in 0..K {
+                for l in 0..L {
+                    let g = mid[b][k][l] - mid[a][k][l];
+                    d2[l] += g * g;
                 }
             }
-            let mut need = [false; L];
-            for l in 0..L {
-                let reach = h[l] * s + t.reach;
-                need[l] = d2[l] <= reach * reach;
+            if !self.pair_radii(t.test, &d2, s, t.reach, e, &mut h) {
+                return [-1.0; L];
             }
-            if !any(&need) {
-                continue;
-            }
-            let pair = &self.pairs[t.pair];
-            for l in 0..L {
-                if need[l] {
-                    let end = |c: usize| (lane(&e.a[c], l), lane(&e.b[c], l));
-                    let d = self.pair_exact(pair, end);
-                    if !is_positive(d) {
-                        return [-1.0; L];
-                    }
-                    if s > 0.0 {
-                        h[l] = h[l].min(d / s);
-                    }
+        }
+        for t in &self.base_pair_culls {
+            let (s, b) = (rates.pair[t.test], t.b);
+            let mut d2 = [0.0; L];
+            for k in 0..K {
+                for l in 0..L {
+                    let g = mid[b][k][l] - t.centre[k];
+                    d2[l] += g * g;
                 }
+            }
+            if !self.pair_radii(t.test, &d2, s, t.reach, e, &mut h) {
+                return [-1.0; L];
             }
         }
         h
+    }
+
+    /// One pair test of the safe radii: `d2`, the squared distance of the
+    /// two bounding spheres' centres per lane; the exact distance only in
+    /// the lanes where the spheres could lower `h`. False on a contact.
+    #[inline(always)]
+    fn pair_radii<const L: usize, const K: usize>(
+        &self,
+        test: usize,
+        d2: &[f64; L],
+        s: f64,
+        reach: f64,
+        e: &Ends<L, K>,
+        h: &mut [f64; L],
+    ) -> bool {
+        let mut need = [false; L];
+        for l in 0..L {
+            let reach = h[l] * s + reach;
+            need[l] = d2[l] <= reach * reach;
+        }
+        if !any(&need) {
+            return true;
+        }
+        let pair = &self.pairs[self.pair_tests[test].pair];
+        for l in 0..L {
+            if need[l] {
+                let end = |c: usize| (lane(&e.a[c], l), lane(&e.b[c], l));
+                let d = self.pair_exact(pair, end);
+                if !is_positive(d) {
+                    return false;
+                }
+                if s > 0.0 {
+                    h[l] = h[l].min(d / s);
+                }
+            }
+        }
+        true
     }
 
     #[inline(always)]
