@@ -625,11 +625,7 @@ impl C5Fast {
                     base.push((
                         s,
                         Base::Cylinder {
-                            frame: Obb {
-                                centre: [c.x, c.y, c.z],
-                                axes: [col(0), col(1), col(2)],
-                                half: [0.0; 3],
-                            },
+                            frame: Obb::new([c.x, c.y, c.z], [col(0), col(1), col(2)], [0.0; 3]),
                             radius: *radius,
                             half_length: *half_length,
                         },

@@ -83,12 +83,30 @@ pub(crate) struct Obb {
     pub centre: V3,
     pub axes: [V3; 3],
     pub half: V3,
+    /// Whether the axes are the world's: then a point's local coordinates
+    /// are its offset from the centre, the same values the dot products
+    /// give (a product with 1 is exact and one with 0 adds a zero), without
+    /// the nine multiplications.
+    aligned: bool,
 }
 
 impl Obb {
+    pub fn new(centre: V3, axes: [V3; 3], half: V3) -> Self {
+        let aligned = axes == [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        Self {
+            centre,
+            axes,
+            half,
+            aligned,
+        }
+    }
+
     #[inline(always)]
     pub fn local_of(&self, p: &V3) -> V3 {
         let d = sub(p, &self.centre);
+        if self.aligned {
+            return d;
+        }
         [
             dot(&self.axes[0], &d),
             dot(&self.axes[1], &d),
@@ -286,11 +304,11 @@ mod tests {
 
     #[test]
     fn segment_box_distance_matches_dense_sampling() {
-        let obb = Obb {
-            centre: [0.3, -0.2, 0.1],
-            axes: [[0.6, 0.8, 0.0], [-0.8, 0.6, 0.0], [0.0, 0.0, 1.0]],
-            half: [0.1, 0.2, 0.05],
-        };
+        let obb = Obb::new(
+            [0.3, -0.2, 0.1],
+            [[0.6, 0.8, 0.0], [-0.8, 0.6, 0.0], [0.0, 0.0, 1.0]],
+            [0.1, 0.2, 0.05],
+        );
         let mut state = 12345u64;
         let mut rnd = || {
             state = state

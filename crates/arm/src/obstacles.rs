@@ -115,11 +115,7 @@ fn rotation_rpy_deg(rpy_deg: &[f64; 3]) -> UnitQuaternion<f64> {
 fn obb(centre: V3, rotation: &UnitQuaternion<f64>, half: V3) -> Obb {
     let m = rotation.to_rotation_matrix();
     let col = |k: usize| [m[(0, k)], m[(1, k)], m[(2, k)]];
-    Obb {
-        centre,
-        axes: [col(0), col(1), col(2)],
-        half,
-    }
+    Obb::new(centre, [col(0), col(1), col(2)], half)
 }
 
 impl Obstacles {
