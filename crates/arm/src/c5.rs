@@ -293,6 +293,9 @@ pub(crate) struct C5Fast {
     /// build, below): validity skips them, the certificate needs no step for them.
     apart_everywhere: Vec<bool>,
     obstacle_tests: Vec<ObstacleTest>,
+    /// `group_tests[6 o + j]`: bit `i` set for obstacle test `i < 64` of
+    /// joint `j`'s capsules against obstacle `o`.
+    group_tests: Vec<u64>,
     pair_tests: Vec<PairTest>,
     /// The pair tests split by kind, in their order, for the safe radii.
     cap_pair_culls: Vec<CapPairCull>,
@@ -735,6 +738,7 @@ impl C5Fast {
             pairs: fast_pairs,
             apart_everywhere: Vec::new(),
             obstacle_tests: Vec::new(),
+            group_tests: Vec::new(),
             pair_tests: Vec::new(),
             cap_pair_culls: Vec::new(),
             base_pair_culls: Vec::new(),
@@ -876,6 +880,10 @@ impl C5Fast {
         });
         self.obstacle_tests = obstacle_order.iter().map(|&i| obstacle_tests[i]).collect();
         self.pair_tests = pair_order.iter().map(|&i| pair_tests[i]).collect();
+        self.group_tests = vec![0; 6 * obstacles.len()];
+        for (i, t) in self.obstacle_tests.iter().enumerate().take(64) {
+            self.group_tests[6 * t.obstacle + t.joint] |= 1 << i;
+        }
         for (i, t) in self.pair_tests.iter().enumerate() {
             for j in self.pairs[t.pair].from_joint..6 {
                 self.pair_arm[j][i] = self.cap_arm[j][t.b];
@@ -1281,10 +1289,18 @@ impl C5Fast {
         // farther from an obstacle than `enough · S + r` (the largest rate
         // and radius among them) in every lane, so is each capsule's box, and
         // since `h ≤ enough` throughout, none of their tests can lower `h`
-        // or be a contact. Bit `o` of `culled[j]`: joint j's capsules skip
-        // obstacle o. Only joints with several capsules (one capsule's group
-        // is its own test).
-        let mut culled = [0u64; 6];
+        // or be a contact. Only joints with several capsules (one capsule's
+        // group is its own test).
+        // `alive`: the first 64 tests, less those whose joint's group is
+        // culled; the loop visits its set bits only, so a culled test costs
+        // nothing. Tests beyond the 64th are all visited. The same tests in
+        // the same order as testing every one and skipping the culled.
+        let tests = &self.obstacle_tests;
+        let mut alive = if tests.len() >= 64 {
+            u64::MAX
+        } else {
+            (1u64 << tests.len()) - 1
+        };
         for j in 0..6 {
             let (first, end) = self.joint_caps[j];
             if end - first < 2 {
@@ -1303,17 +1319,26 @@ impl C5Fast {
                 r = max(r, self.radius[c]);
             }
             let r = r + CULL_SLACK;
-            for (o, (olo, ohi)) in obstacles.aabbs.iter().enumerate().take(64) {
+            for (o, (olo, ohi)) in obstacles.aabbs.iter().enumerate() {
                 if !any(&within_reach(&glo, &ghi, olo, ohi, enough, s, r)) {
-                    culled[j] |= 1 << o;
+                    alive &= !self.group_tests[6 * o + j];
                 }
             }
         }
-        for t in &self.obstacle_tests {
+        let mut next = 64;
+        loop {
+            let i = if alive != 0 {
+                let i = alive.trailing_zeros() as usize;
+                alive &= alive - 1;
+                i
+            } else if next < tests.len() {
+                next += 1;
+                next - 1
+            } else {
+                break;
+            };
+            let t = &tests[i];
             let c = t.cap;
-            if t.obstacle < 64 && (culled[t.joint] >> t.obstacle) & 1 == 1 {
-                continue;
-            }
             let s = rates.cap[c];
             let r = self.radius[c] + CULL_SLACK;
             let (olo, ohi) = (&t.lo, &t.hi);
@@ -1336,8 +1361,10 @@ impl C5Fast {
             }
         }
         // The pair tests, those of two capsules and those of a base shape
-        // apart (no branch on the kind per test): in any order the radius
-        // ends the same, as for the obstacle tests.
+        // apart (no branch on the kind per test). The order of the tests does
+        // not change the radii: `h` ends as the least over every test (one
+        // skipped could not have lowered it), and a contact is found
+        // whatever runs before it.
         let mid = Self::midpoints(e);
         for t in &self.cap_pair_culls {
             let (s, a, b) = (rates.pair[t.test], t.a, t.b);
