@@ -465,6 +465,38 @@ fn within_reach<const L: usize, const K: usize, B: std::ops::Index<usize, Output
     })
 }
 
+/// [`within_reach`]'s two sides per lane, the squared gap and the squared
+/// reach, for a caller that compares them again in the lanes it keeps.
+#[inline(always)]
+fn gap_and_reach<const L: usize, const K: usize, B: std::ops::Index<usize, Output = f64>>(
+    lo: &Lanes3<L, K>,
+    hi: &Lanes3<L, K>,
+    olo: &B,
+    ohi: &B,
+    radius: &[f64; L],
+    rate: f64,
+    r: f64,
+) -> ([f64; L], [f64; L]) {
+    let mut gap2 = [0.0; L];
+    for k in 0..K {
+        for l in 0..L {
+            let g = max(max(olo[k] - hi[k][l], lo[k][l] - ohi[k]), 0.0);
+            gap2[l] += g * g;
+        }
+    }
+    let reach2 = std::array::from_fn(|l| {
+        let reach = radius[l] * rate + r;
+        reach * reach
+    });
+    (gap2, reach2)
+}
+
+/// Whether some lane has `x ≤ y`.
+#[inline(always)]
+fn any_within<const L: usize>(x: &[f64; L], y: &[f64; L]) -> bool {
+    (0..L).fold(false, |a, l| a | (x[l] <= y[l]))
+}
+
 /// Per lane, the largest of the coordinates (reduced pairwise).
 #[inline(always)]
 fn largest_coordinate<const L: usize, const K: usize>(v: &Lanes3<L, K>) -> [f64; L] {
@@ -1343,12 +1375,15 @@ impl C5Fast {
             let r = self.radius[c] + CULL_SLACK;
             let (olo, ohi) = (&t.lo, &t.hi);
             // Whether the bound could lower the radius found so far.
-            let need = within_reach(&lo[c], &hi[c], olo, ohi, &h, s, r);
-            if !any(&need) {
+            let (gap2, reach2) = gap_and_reach(&lo[c], &hi[c], olo, ohi, &h, s, r);
+            if !any_within(&gap2, &reach2) {
                 continue;
             }
+            // The lanes are compared again here rather than their verdicts
+            // kept from above: keeping them costs a packing of the mask on
+            // every test, most of which stop above.
             for l in 0..L {
-                if need[l] {
+                if gap2[l] <= reach2[l] {
                     let (a, b) = (lane(&e.a[c], l), lane(&e.b[c], l));
                     let d = Self::capsule_obstacle(&a, &b, self.radius[c], t.obstacle, obstacles);
                     if !is_positive(d) {
@@ -1408,17 +1443,16 @@ impl C5Fast {
         e: &Ends<L, K>,
         h: &mut [f64; L],
     ) -> bool {
-        let mut need = [false; L];
-        for l in 0..L {
+        let reach2: [f64; L] = std::array::from_fn(|l| {
             let reach = h[l] * s + reach;
-            need[l] = d2[l] <= reach * reach;
-        }
-        if !any(&need) {
+            reach * reach
+        });
+        if !any_within(d2, &reach2) {
             return true;
         }
         let pair = &self.pairs[self.pair_tests[test].pair];
         for l in 0..L {
-            if need[l] {
+            if d2[l] <= reach2[l] {
                 let end = |c: usize| (lane(&e.a[c], l), lane(&e.b[c], l));
                 let d = self.pair_exact(pair, end);
                 if !is_positive(d) {
