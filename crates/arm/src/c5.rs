@@ -118,6 +118,26 @@ struct PairTest {
     base_centre: V4,
 }
 
+/// A pair test of two capsules as the safe radii cull it.
+#[derive(Debug, Clone, Copy)]
+struct CapPairCull {
+    /// Index into the pair tests (and their rates).
+    test: usize,
+    a: usize,
+    b: usize,
+    reach: f64,
+}
+
+/// A pair test of a base shape and a capsule as the safe radii cull it.
+#[derive(Debug, Clone, Copy)]
+struct BasePairCull {
+    test: usize,
+    b: usize,
+    reach: f64,
+    /// The base shape's bounding-sphere centre.
+    centre: V4,
+}
+
 /// Lanes of one 3-vector: `[coordinate][lane]`, with `K` = 3 coordinates,
 /// or 4 with a fourth that stays 0: with one lane (`L = 1`) the coordinate
 /// loops are then one 4-wide vector operation each (the fourth coordinate
@@ -273,7 +293,13 @@ pub(crate) struct C5Fast {
     /// build, below): validity skips them, the certificate needs no step for them.
     apart_everywhere: Vec<bool>,
     obstacle_tests: Vec<ObstacleTest>,
+    /// `group_tests[6 o + j]`: bit `i` set for obstacle test `i < 64` of
+    /// joint `j`'s capsules against obstacle `o`.
+    group_tests: Vec<u64>,
     pair_tests: Vec<PairTest>,
+    /// The pair tests split by kind, in their order, for the safe radii.
+    cap_pair_culls: Vec<CapPairCull>,
+    base_pair_culls: Vec<BasePairCull>,
     /// Per pair test, the lever arms of its moving side per joint (zero for
     /// the joints that move both shapes rigidly), `[joint][test]`.
     pair_arm: [[f64; MAX_FAST_PAIRS]; 6],
@@ -439,6 +465,38 @@ fn within_reach<const L: usize, const K: usize, B: std::ops::Index<usize, Output
     })
 }
 
+/// [`within_reach`]'s two sides per lane, the squared gap and the squared
+/// reach, for a caller that compares them again in the lanes it keeps.
+#[inline(always)]
+fn gap_and_reach<const L: usize, const K: usize, B: std::ops::Index<usize, Output = f64>>(
+    lo: &Lanes3<L, K>,
+    hi: &Lanes3<L, K>,
+    olo: &B,
+    ohi: &B,
+    radius: &[f64; L],
+    rate: f64,
+    r: f64,
+) -> ([f64; L], [f64; L]) {
+    let mut gap2 = [0.0; L];
+    for k in 0..K {
+        for l in 0..L {
+            let g = max(max(olo[k] - hi[k][l], lo[k][l] - ohi[k]), 0.0);
+            gap2[l] += g * g;
+        }
+    }
+    let reach2 = std::array::from_fn(|l| {
+        let reach = radius[l] * rate + r;
+        reach * reach
+    });
+    (gap2, reach2)
+}
+
+/// Whether some lane has `x ≤ y`.
+#[inline(always)]
+fn any_within<const L: usize>(x: &[f64; L], y: &[f64; L]) -> bool {
+    (0..L).fold(false, |a, l| a | (x[l] <= y[l]))
+}
+
 /// Per lane, the largest of the coordinates (reduced pairwise).
 #[inline(always)]
 fn largest_coordinate<const L: usize, const K: usize>(v: &Lanes3<L, K>) -> [f64; L] {
@@ -602,11 +660,7 @@ impl C5Fast {
                     base.push((
                         s,
                         Base::Cylinder {
-                            frame: Obb {
-                                centre: [c.x, c.y, c.z],
-                                axes: [col(0), col(1), col(2)],
-                                half: [0.0; 3],
-                            },
+                            frame: Obb::new([c.x, c.y, c.z], [col(0), col(1), col(2)], [0.0; 3]),
                             radius: *radius,
                             half_length: *half_length,
                         },
@@ -716,7 +770,10 @@ impl C5Fast {
             pairs: fast_pairs,
             apart_everywhere: Vec::new(),
             obstacle_tests: Vec::new(),
+            group_tests: Vec::new(),
             pair_tests: Vec::new(),
+            cap_pair_culls: Vec::new(),
+            base_pair_culls: Vec::new(),
             pair_arm: [[0.0; MAX_FAST_PAIRS]; 6],
         };
         fast.apart_everywhere = fast.pairs_apart_everywhere(lower, upper);
@@ -855,9 +912,27 @@ impl C5Fast {
         });
         self.obstacle_tests = obstacle_order.iter().map(|&i| obstacle_tests[i]).collect();
         self.pair_tests = pair_order.iter().map(|&i| pair_tests[i]).collect();
+        self.group_tests = vec![0; 6 * obstacles.len()];
+        for (i, t) in self.obstacle_tests.iter().enumerate().take(64) {
+            self.group_tests[6 * t.obstacle + t.joint] |= 1 << i;
+        }
         for (i, t) in self.pair_tests.iter().enumerate() {
             for j in self.pairs[t.pair].from_joint..6 {
                 self.pair_arm[j][i] = self.cap_arm[j][t.b];
+            }
+            match t.a {
+                Side::Cap(a) => self.cap_pair_culls.push(CapPairCull {
+                    test: i,
+                    a,
+                    b: t.b,
+                    reach: t.reach,
+                }),
+                Side::Base(_) => self.base_pair_culls.push(BasePairCull {
+                    test: i,
+                    b: t.b,
+                    reach: t.reach,
+                    centre: t.base_centre,
+                }),
             }
         }
     }
@@ -1246,10 +1321,18 @@ impl C5Fast {
         // farther from an obstacle than `enough · S + r` (the largest rate
         // and radius among them) in every lane, so is each capsule's box, and
         // since `h ≤ enough` throughout, none of their tests can lower `h`
-        // or be a contact. Bit `o` of `culled[j]`: joint j's capsules skip
-        // obstacle o. Only joints with several capsules (one capsule's group
-        // is its own test).
-        let mut culled = [0u64; 6];
+        // or be a contact. Only joints with several capsules (one capsule's
+        // group is its own test).
+        // `alive`: the first 64 tests, less those whose joint's group is
+        // culled; the loop visits its set bits only, so a culled test costs
+        // nothing. Tests beyond the 64th are all visited. The same tests in
+        // the same order as testing every one and skipping the culled.
+        let tests = &self.obstacle_tests;
+        let mut alive = if tests.len() >= 64 {
+            u64::MAX
+        } else {
+            (1u64 << tests.len()) - 1
+        };
         for j in 0..6 {
             let (first, end) = self.joint_caps[j];
             if end - first < 2 {
@@ -1268,27 +1351,39 @@ impl C5Fast {
                 r = max(r, self.radius[c]);
             }
             let r = r + CULL_SLACK;
-            for (o, (olo, ohi)) in obstacles.aabbs.iter().enumerate().take(64) {
+            for (o, (olo, ohi)) in obstacles.aabbs.iter().enumerate() {
                 if !any(&within_reach(&glo, &ghi, olo, ohi, enough, s, r)) {
-                    culled[j] |= 1 << o;
+                    alive &= !self.group_tests[6 * o + j];
                 }
             }
         }
-        for t in &self.obstacle_tests {
+        let mut next = 64;
+        loop {
+            let i = if alive != 0 {
+                let i = alive.trailing_zeros() as usize;
+                alive &= alive - 1;
+                i
+            } else if next < tests.len() {
+                next += 1;
+                next - 1
+            } else {
+                break;
+            };
+            let t = &tests[i];
             let c = t.cap;
-            if t.obstacle < 64 && (culled[t.joint] >> t.obstacle) & 1 == 1 {
-                continue;
-            }
             let s = rates.cap[c];
             let r = self.radius[c] + CULL_SLACK;
             let (olo, ohi) = (&t.lo, &t.hi);
             // Whether the bound could lower the radius found so far.
-            let need = within_reach(&lo[c], &hi[c], olo, ohi, &h, s, r);
-            if !any(&need) {
+            let (gap2, reach2) = gap_and_reach(&lo[c], &hi[c], olo, ohi, &h, s, r);
+            if !any_within(&gap2, &reach2) {
                 continue;
             }
+            // The lanes are compared again here rather than their verdicts
+            // kept from above: keeping them costs a packing of the mask on
+            // every test, most of which stop above.
             for l in 0..L {
-                if need[l] {
+                if gap2[l] <= reach2[l] {
                     let (a, b) = (lane(&e.a[c], l), lane(&e.b[c], l));
                     let d = Self::capsule_obstacle(&a, &b, self.radius[c], t.obstacle, obstacles);
                     if !is_positive(d) {
@@ -1300,53 +1395,75 @@ impl C5Fast {
                 }
             }
         }
+        // The pair tests, those of two capsules and those of a base shape
+        // apart (no branch on the kind per test). The order of the tests does
+        // not change the radii: `h` ends as the least over every test (one
+        // skipped could not have lowered it), and a contact is found
+        // whatever runs before it.
         let mid = Self::midpoints(e);
-        for (i, t) in self.pair_tests.iter().enumerate() {
-            let s = rates.pair[i];
-            let b = t.b;
+        for t in &self.cap_pair_culls {
+            let (s, a, b) = (rates.pair[t.test], t.a, t.b);
             let mut d2 = [0.0; L];
-            match t.a {
-                Side::Cap(a) => {
-                    for k in 0..K {
-                        for l in 0..L {
-                            let g = mid[b][k][l] - mid[a][k][l];
-                            d2[l] += g * g;
-                        }
-                    }
-                }
-                Side::Base(_) => {
-                    let centre = &t.base_centre;
-                    for k in 0..K {
-                        for l in 0..L {
-                            let g = mid[b][k][l] - centre[k];
-                            d2[l] += g * g;
-                        }
-                    }
+            for k in 0..K {
+                for l in 0..L {
+                    let g = mid[b][k][l] - mid[a][k][l];
+                    d2[l] += g * g;
                 }
             }
-            let mut need = [false; L];
-            for l in 0..L {
-                let reach = h[l] * s + t.reach;
-                need[l] = d2[l] <= reach * reach;
+            if !self.pair_radii(t.test, &d2, s, t.reach, e, &mut h) {
+                return [-1.0; L];
             }
-            if !any(&need) {
-                continue;
-            }
-            let pair = &self.pairs[t.pair];
-            for l in 0..L {
-                if need[l] {
-                    let end = |c: usize| (lane(&e.a[c], l), lane(&e.b[c], l));
-                    let d = self.pair_exact(pair, end);
-                    if !is_positive(d) {
-                        return [-1.0; L];
-                    }
-                    if s > 0.0 {
-                        h[l] = h[l].min(d / s);
-                    }
+        }
+        for t in &self.base_pair_culls {
+            let (s, b) = (rates.pair[t.test], t.b);
+            let mut d2 = [0.0; L];
+            for k in 0..K {
+                for l in 0..L {
+                    let g = mid[b][k][l] - t.centre[k];
+                    d2[l] += g * g;
                 }
+            }
+            if !self.pair_radii(t.test, &d2, s, t.reach, e, &mut h) {
+                return [-1.0; L];
             }
         }
         h
+    }
+
+    /// One pair test of the safe radii: `d2`, the squared distance of the
+    /// two bounding spheres' centres per lane; the exact distance only in
+    /// the lanes where the spheres could lower `h`. False on a contact.
+    #[inline(always)]
+    fn pair_radii<const L: usize, const K: usize>(
+        &self,
+        test: usize,
+        d2: &[f64; L],
+        s: f64,
+        reach: f64,
+        e: &Ends<L, K>,
+        h: &mut [f64; L],
+    ) -> bool {
+        let reach2: [f64; L] = std::array::from_fn(|l| {
+            let reach = h[l] * s + reach;
+            reach * reach
+        });
+        if !any_within(d2, &reach2) {
+            return true;
+        }
+        let pair = &self.pairs[self.pair_tests[test].pair];
+        for l in 0..L {
+            if d2[l] <= reach2[l] {
+                let end = |c: usize| (lane(&e.a[c], l), lane(&e.b[c], l));
+                let d = self.pair_exact(pair, end);
+                if !is_positive(d) {
+                    return false;
+                }
+                if s > 0.0 {
+                    h[l] = h[l].min(d / s);
+                }
+            }
+        }
+        true
     }
 
     #[inline(always)]
