@@ -452,17 +452,8 @@ fn within_reach<const L: usize, const K: usize, B: std::ops::Index<usize, Output
     rate: f64,
     r: f64,
 ) -> [bool; L] {
-    let mut gap2 = [0.0; L];
-    for k in 0..K {
-        for l in 0..L {
-            let g = max(max(olo[k] - hi[k][l], lo[k][l] - ohi[k]), 0.0);
-            gap2[l] += g * g;
-        }
-    }
-    std::array::from_fn(|l| {
-        let reach = radius[l] * rate + r;
-        gap2[l] <= reach * reach
-    })
+    let (gap2, reach2) = gap_and_reach(lo, hi, olo, ohi, radius, rate, r);
+    std::array::from_fn(|l| gap2[l] <= reach2[l])
 }
 
 /// [`within_reach`]'s two sides per lane, the squared gap and the squared
