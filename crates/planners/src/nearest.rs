@@ -171,8 +171,10 @@ impl<const N: usize> NearestIndex<N> {
         } else if let Some(hit) = best {
             hit
         } else {
-            // Only NaN distances: the first node, as a plain scan gives.
-            (self.scanned.first()?.1, f64::NAN)
+            // No node nearer than infinity (a query at NaN or beyond f64's
+            // range): the first node and its distance, as a plain scan gives.
+            let (p, id) = self.scanned.first()?;
+            (*id, squared_distance(p, q))
         };
         Some((best_id, best_d2.sqrt()))
     }
