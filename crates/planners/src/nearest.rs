@@ -195,7 +195,7 @@ impl<const N: usize> NearestIndex<N> {
                 });
         }
         for (p, id) in &self.scanned {
-            let d2 = p.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+            let d2 = squared_distance(p, q);
             if d2 <= r2 {
                 visit(*id, d2.sqrt());
             }
