@@ -213,6 +213,46 @@ impl<const N: usize> NearestIndex<N> {
     }
 }
 
+/// A [`NearestIndex`] made with its first node (a tree's root, id 0) and so
+/// never empty: every query has an answer, and the planners' loops need no
+/// case for an empty index.
+pub(crate) struct RootedIndex<const N: usize> {
+    index: NearestIndex<N>,
+    root: [f64; N],
+}
+
+impl<const N: usize> RootedIndex<N> {
+    /// An index holding `root` as node 0.
+    pub(crate) fn new(root: &[f64; N]) -> Self {
+        let mut index = NearestIndex::default();
+        // Id 0 fits the index's `u32` ids, the one reason `insert` refuses.
+        let _ = index.insert(root, 0);
+        Self { index, root: *root }
+    }
+
+    /// Adds node `id` at `q`; see [`NearestIndex::insert`].
+    #[inline]
+    pub(crate) fn insert(&mut self, q: &[f64; N], id: usize) -> Result<(), String> {
+        self.index.insert(q, id)
+    }
+
+    /// The id of the node nearest to `q` and its distance.
+    #[inline]
+    pub(crate) fn nearest(&self, q: &[f64; N]) -> (usize, f64) {
+        // The index holds the root, so it answers; were it ever not to, the
+        // root is what a scan of the one node it was made with gives.
+        self.index
+            .nearest(q)
+            .unwrap_or_else(|| (0, squared_distance(&self.root, q).sqrt()))
+    }
+
+    /// See [`NearestIndex::within`].
+    #[inline]
+    pub(crate) fn within(&self, q: &[f64; N], radius: f64, visit: impl FnMut(usize, f64)) {
+        self.index.within(q, radius, visit);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

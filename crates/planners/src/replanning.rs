@@ -19,7 +19,7 @@ use fieldtree_core::{positive, probability};
 use fieldtree_sampling::GoalBiasedSampler;
 use rand::Rng;
 
-use crate::nearest::NearestIndex;
+use crate::nearest::RootedIndex;
 use crate::tree_search::steer;
 
 /// Parameters of [`DynamicRrt`], in world units.
@@ -121,12 +121,10 @@ impl DynamicRrt {
                 reason: "not finite",
             });
         }
-        let mut index = NearestIndex::default();
-        index.insert(&goal, 0).map_err(PlanError::Index)?;
         Ok(ReplanningTree {
             params: self.params,
             tree: Tree::with_root(goal),
-            index,
+            index: RootedIndex::new(&goal),
         })
     }
 }
@@ -186,7 +184,7 @@ pub struct Replan<const N: usize> {
 pub struct ReplanningTree<const N: usize> {
     params: DynamicRrtParams,
     tree: Tree<N>,
-    index: NearestIndex<N>,
+    index: RootedIndex<N>,
 }
 
 impl<const N: usize> std::fmt::Debug for ReplanningTree<N> {
@@ -214,13 +212,10 @@ impl<const N: usize> ReplanningTree<N> {
     /// accepted then).
     pub fn restarted(&self) -> Self {
         let goal = self.goal();
-        let mut index = NearestIndex::default();
-        // Id 0 fits the index's id type.
-        let _ = index.insert(&goal, 0);
         Self {
             params: self.params,
             tree: Tree::with_root(goal),
-            index,
+            index: RootedIndex::new(&goal),
         }
     }
 
@@ -269,8 +264,8 @@ impl<const N: usize> ReplanningTree<N> {
                 remap[i] = tree.push(self.tree.nodes[i], p as usize) as u32;
             }
         }
-        let mut index = NearestIndex::default();
-        for (i, q) in tree.nodes.iter().enumerate() {
+        let mut index = RootedIndex::new(&tree.nodes[0]);
+        for (i, q) in tree.nodes.iter().enumerate().skip(1) {
             // Ids fit: they did when the nodes were first inserted.
             let _ = index.insert(q, i);
         }
@@ -332,10 +327,8 @@ impl<const N: usize> ReplanningTree<N> {
         let reused = self.tree.len();
         let mut stats = SearchStats::default();
         let sampler = GoalBiasedSampler::new(*world.bounds(), robot, self.params.robot_sample_rate);
-        let mut found = self
-            .index
-            .nearest(&robot)
-            .and_then(|(id, _)| self.try_connect(world, &robot, id, &mut stats));
+        let (nearest, _) = self.index.nearest(&robot);
+        let mut found = self.try_connect(world, &robot, nearest, &mut stats);
         let mut iteration = 0;
         loop {
             if let Some(path) = found.take() {
@@ -367,9 +360,7 @@ impl<const N: usize> ReplanningTree<N> {
                 });
             }
             let target = sampler.sample_tagged(rng).0;
-            let Some((near_id, _)) = self.index.nearest(&target) else {
-                unreachable!("the index always holds the root");
-            };
+            let (near_id, _) = self.index.nearest(&target);
             let near = self.tree.nodes[near_id];
             let q_new = steer(&near, &target, self.params.step);
             stats.collision_checks += 1;

@@ -9,7 +9,7 @@ use fieldtree_sampling::GoalBiasedSampler;
 use rand::Rng;
 
 use crate::guidance::{Guidance, Unguided};
-use crate::nearest::NearestIndex;
+use crate::nearest::RootedIndex;
 use crate::tree_search::steer;
 
 /// Parameters of [`RrtConnect`], in world units.
@@ -116,17 +116,15 @@ impl<G> RrtConnect<G> {
 /// One of the two trees with its index.
 struct Side<const N: usize> {
     tree: Tree<N>,
-    index: NearestIndex<N>,
+    index: RootedIndex<N>,
 }
 
 impl<const N: usize> Side<N> {
-    fn rooted(root: [f64; N]) -> Result<Self, PlanError<N>> {
-        let mut index = NearestIndex::default();
-        index.insert(&root, 0).map_err(PlanError::Index)?;
-        Ok(Self {
+    fn rooted(root: [f64; N]) -> Self {
+        Self {
             tree: Tree::with_root(root),
-            index,
-        })
+            index: RootedIndex::new(&root),
+        }
     }
 
     fn push(&mut self, q: [f64; N], parent: usize) -> Result<usize, PlanError<N>> {
@@ -163,7 +161,7 @@ where
         let step = self.params.step;
         let roots = [problem.start, problem.goal];
         let mut stats = SearchStats::default();
-        let mut sides = [Side::rooted(roots[0])?, Side::rooted(roots[1])?];
+        let mut sides = [Side::rooted(roots[0]), Side::rooted(roots[1])];
         if roots[0] == roots[1] {
             let tree = std::mem::take(&mut sides[0].tree);
             return Ok(Solution {
@@ -194,9 +192,7 @@ where
             let b = 1 - a;
             let q_rand = samplers[a].sample_tagged(rng).0;
             let target = self.guidance.target(world, &q_rand, &roots[b], step);
-            let Some((near_id, _)) = sides[a].index.nearest(&target) else {
-                unreachable!("the index always holds the root");
-            };
+            let (near_id, _) = sides[a].index.nearest(&target);
             let near = sides[a].tree.nodes[near_id];
             let q_new = steer(&near, &target, step);
             let accepted = if q_new == near {
@@ -213,9 +209,7 @@ where
 
             // Connect tree b to q_new: step after checked step from its
             // nearest node, until q_new is reached or a step is blocked.
-            let Some((mut at, _)) = sides[b].index.nearest(&q_new) else {
-                unreachable!("the index always holds the root");
-            };
+            let (mut at, _) = sides[b].index.nearest(&q_new);
             let reached = loop {
                 let from = sides[b].tree.nodes[at];
                 if from == q_new {

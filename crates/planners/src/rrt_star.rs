@@ -11,7 +11,7 @@ use rand::Rng;
 
 use crate::guidance::{Guidance, Unguided};
 use crate::informed::{ProlateHyperspheroid, unit_ball_volume};
-use crate::nearest::NearestIndex;
+use crate::nearest::RootedIndex;
 use crate::tree_search::steer;
 
 /// When RRT* and Informed RRT* return.
@@ -243,7 +243,7 @@ struct CostTree<const N: usize> {
     tree: Tree<N>,
     cost: Vec<f64>,
     children: Vec<Vec<u32>>,
-    index: NearestIndex<N>,
+    index: RootedIndex<N>,
     /// Reused by every cost propagation.
     stack: Vec<u32>,
 }
@@ -305,10 +305,9 @@ impl<G> Star<'_, G> {
             tree: Tree::with_root(start),
             cost: vec![0.0],
             children: vec![Vec::new()],
-            index: NearestIndex::default(),
+            index: RootedIndex::new(&start),
             stack: Vec::new(),
         };
-        t.index.insert(&start, 0).map_err(PlanError::Index)?;
         let mut goal_id = None;
         let finish = |t: CostTree<N>, g: usize, stats: SearchStats, record: Vec<CostSample>| {
             let stats = SearchStats {
@@ -375,9 +374,7 @@ impl<G> Star<'_, G> {
                 _ => sampler.sample_tagged(rng).0,
             };
             let target = self.guidance.target(world, &q_rand, &goal, p.step);
-            let Some((near_id, _)) = t.index.nearest(&target) else {
-                unreachable!("the index always holds the root");
-            };
+            let (near_id, _) = t.index.nearest(&target);
             let near = t.tree.nodes[near_id];
             let q_new = steer(&near, &target, p.step);
             let accepted = if q_new == near || (goal_id.is_some() && q_new == goal) {

@@ -17,7 +17,7 @@ use fieldtree_sampling::GoalBiasedSampler;
 use rand::Rng;
 
 use crate::guidance::Guidance;
-use crate::nearest::{NearestIndex, squared_distance};
+use crate::nearest::{RootedIndex, squared_distance};
 
 pub(crate) struct Growth<G> {
     pub step: f64,
@@ -61,8 +61,7 @@ impl<G> Growth<G> {
         let goal = problem.goal;
         let sampler = GoalBiasedSampler::new(*world.bounds(), goal, self.goal_sample_rate);
         let mut tree = Tree::with_root(problem.start);
-        let mut index = NearestIndex::default();
-        index.insert(&problem.start, 0).map_err(PlanError::Index)?;
+        let mut index = RootedIndex::new(&problem.start);
         let mut stats = SearchStats::default();
         // The node nearest the goal, kept as nodes arrive: a goal sample
         // (a fixed query, 15 % of Table 1's iterations) then needs no index
@@ -91,10 +90,7 @@ impl<G> Growth<G> {
             let (near_id, near_distance) = if target == goal {
                 (nearest_goal.0, nearest_goal.1.sqrt())
             } else {
-                let Some(hit) = index.nearest(&target) else {
-                    unreachable!("the index always holds the root");
-                };
-                hit
+                index.nearest(&target)
             };
             let near = tree.nodes[near_id];
             let q_new = steer_known(&near, &target, near_distance, self.step);
