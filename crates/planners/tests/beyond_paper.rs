@@ -485,3 +485,77 @@ fn bad_parameters_are_named_and_time_limits_are_honoured() {
     assert!(matches!(e, PlanError::TimeExhausted { .. }), "{e}");
     assert!(started.elapsed() < std::time::Duration::from_secs(2));
 }
+
+/// Environment A whose chains are checked motion by motion to the end (no
+/// stop at the first blocked one), counting the motions it is asked.
+struct WholeChains {
+    world: World2,
+    asked: std::cell::Cell<usize>,
+}
+
+impl fieldtree_collision::StateSpace<2> for WholeChains {
+    fn bounds(&self) -> &fieldtree_collision::Bounds<2> {
+        self.world.bounds()
+    }
+}
+
+impl fieldtree_collision::PointValidity<2> for WholeChains {
+    fn point_valid(&self, q: &[f64; 2]) -> bool {
+        self.world.point_valid(q)
+    }
+}
+
+impl fieldtree_collision::MotionValidity<2> for WholeChains {
+    fn motion_valid(&self, a: &[f64; 2], b: &[f64; 2]) -> bool {
+        self.world.motion_valid(a, b)
+    }
+
+    fn motion_check(&self) -> fieldtree_collision::MotionCheck {
+        self.world.motion_check()
+    }
+
+    fn valid_prefix(&self, chain: &[[f64; 2]]) -> usize {
+        let valid: Vec<bool> = chain
+            .windows(2)
+            .map(|w| self.world.motion_valid(&w[0], &w[1]))
+            .collect();
+        self.asked.set(self.asked.get() + valid.len());
+        valid.iter().take_while(|&&v| v).count()
+    }
+}
+
+#[test]
+fn rrt_connect_depends_on_the_chains_valid_prefix_alone() {
+    // A checker may answer a chain however it likes (here: every motion,
+    // not stopping at the first blocked one) as long as the prefix is
+    // right; the planner's paths and trees must not change.
+    let whole = WholeChains {
+        world: env_a().world,
+        asked: std::cell::Cell::new(0),
+    };
+    let plain = env_a().world;
+    let planner = RrtConnect::new(connect_params(50.0)).unwrap();
+    let budget = Budget::iterations(6000);
+    for seed in 1..=SEEDS {
+        let ours = planner.solve(
+            &Problem::new(&whole, [50.0, 50.0], [950.0, 950.0]),
+            &mut ChaCha8Rng::seed_from_u64(seed),
+            &budget,
+        );
+        let theirs = planner.solve(
+            &Problem::new(&plain, [50.0, 50.0], [950.0, 950.0]),
+            &mut ChaCha8Rng::seed_from_u64(seed),
+            &budget,
+        );
+        match (ours, theirs) {
+            (Ok(a), Ok(b)) => {
+                assert_eq!(a.path, b.path, "seed {seed}");
+                assert_eq!(a.tree, b.tree, "seed {seed}");
+                assert_eq!(a.stats.collision_checks, b.stats.collision_checks);
+            }
+            (a, b) => panic!("seed {seed}: {:?} against {:?}", a.is_ok(), b.is_ok()),
+        }
+    }
+    // The chains were asked of the checker (and some went on past a block).
+    assert!(whole.asked.get() > 0);
+}

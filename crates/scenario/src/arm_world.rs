@@ -84,6 +84,10 @@ impl MotionValidity<6> for ArmWorld {
     fn motion_check(&self) -> MotionCheck {
         self.checker.motion_check()
     }
+
+    fn valid_prefix(&self, chain: &[[f64; 6]]) -> usize {
+        self.checker.valid_prefix(chain)
+    }
 }
 
 impl Clearance<6> for ArmWorld {
