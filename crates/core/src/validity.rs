@@ -53,6 +53,14 @@ pub trait MotionValidity<const N: usize> {
             .take_while(|w| self.motion_valid(&w[0], &w[1]))
             .count()
     }
+
+    /// How many motions a caller stepping toward a target should ask of
+    /// [`valid_prefix`](Self::valid_prefix) at once. 1 (the default) for a
+    /// checker that gains nothing from chains: the steps beyond a blocked
+    /// one are work thrown away, since each is steered from the one before.
+    fn chain_steps(&self) -> usize {
+        1
+    }
 }
 
 /// Distance from collision, in the world's length unit.

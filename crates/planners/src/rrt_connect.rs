@@ -113,9 +113,10 @@ impl<G> RrtConnect<G> {
     }
 }
 
-/// Most steps of a connection asked of the checker at once: enough for most
-/// connections in one chain (on the C5's two-barrier scene they average
-/// under four steps), few enough to keep the chain on the stack.
+/// Most steps of a connection asked of the checker at once (it may ask for
+/// fewer: [`MotionValidity::chain_steps`]): enough for most connections in
+/// one chain (on the C5's two-barrier scene they average under four steps),
+/// few enough to keep the chain on the stack.
 const CHAIN: usize = 8;
 
 /// One of the two trees with its index.
@@ -214,10 +215,13 @@ where
 
             // Connect tree b to q_new: step after checked step from its
             // nearest node, until q_new is reached or a step is blocked.
-            // The steps are asked of the checker a chain at a time (the
-            // same motions in the same order as one by one), so a checker
-            // may reuse what it learns at a state for both steps that meet
-            // there.
+            // The steps are asked of the checker a chain at a time, as many
+            // as it asks for (the same motions in the same order as one by
+            // one), so a checker may reuse what it learns at a state for
+            // both steps that meet there. Steering is sequential, so a chain
+            // steered past its first blocked step is time lost: one step
+            // for a checker that gains nothing from chains.
+            let chain_steps = world.chain_steps().clamp(1, CHAIN);
             let (mut at, _) = sides[b].index.nearest(&q_new);
             let reached = loop {
                 let from = sides[b].tree.nodes[at];
@@ -226,7 +230,7 @@ where
                 }
                 let mut chain = [from; CHAIN + 1];
                 let mut steps = 0;
-                while steps < CHAIN && chain[steps] != q_new {
+                while steps < chain_steps && chain[steps] != q_new {
                     ticks += 1;
                     if clock.expired(ticks) {
                         return Err(PlanError::TimeExhausted {

@@ -486,8 +486,9 @@ fn bad_parameters_are_named_and_time_limits_are_honoured() {
     assert!(started.elapsed() < std::time::Duration::from_secs(2));
 }
 
-/// Environment A whose chains are checked motion by motion to the end (no
-/// stop at the first blocked one), counting the motions it is asked.
+/// Environment A asking for chains of five steps, each checked motion by
+/// motion to its end (no stop at the first blocked one), counting the
+/// motions it is asked.
 struct WholeChains {
     world: World2,
     asked: std::cell::Cell<usize>,
@@ -522,13 +523,18 @@ impl fieldtree_collision::MotionValidity<2> for WholeChains {
         self.asked.set(self.asked.get() + valid.len());
         valid.iter().take_while(|&&v| v).count()
     }
+
+    fn chain_steps(&self) -> usize {
+        5
+    }
 }
 
 #[test]
 fn rrt_connect_depends_on_the_chains_valid_prefix_alone() {
-    // A checker may answer a chain however it likes (here: every motion,
-    // not stopping at the first blocked one) as long as the prefix is
-    // right; the planner's paths and trees must not change.
+    // Chains of five steps against one step at a time (the plain world's
+    // default), and a checker that answers a chain however it likes (here:
+    // every motion, not stopping at the first blocked one) as long as the
+    // prefix is right: the planner's paths, trees and counts must not change.
     let whole = WholeChains {
         world: env_a().world,
         asked: std::cell::Cell::new(0),

@@ -88,6 +88,10 @@ impl MotionValidity<6> for ArmWorld {
     fn valid_prefix(&self, chain: &[[f64; 6]]) -> usize {
         self.checker.valid_prefix(chain)
     }
+
+    fn chain_steps(&self) -> usize {
+        self.checker.chain_steps()
+    }
 }
 
 impl Clearance<6> for ArmWorld {
