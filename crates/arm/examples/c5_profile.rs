@@ -6,7 +6,9 @@
 //!
 //! `cargo run --release -p fieldtree-arm --example c5_profile -- <what>`, with
 //! `<what>` one of `build` (the checker and the workload only: subtract it
-//! from the others), `point`, `batch`, `motion`, `connect`.
+//! from the others), `point`, `batch`, `motion`, `connect`; and `timed`,
+//! `connect`'s solves 20 times over, printing the median wall time of a
+//! solve (for alternating two builds; not for cachegrind).
 
 use std::hint::black_box;
 
@@ -90,8 +92,34 @@ fn main() {
             eprintln!("{solved}/100 solved, {waypoints} waypoints, path digest {digest:016x}");
             100
         }
+        "timed" => {
+            let problem = Problem::new(&c5, start, goal);
+            let connect = RrtConnect::new(RrtConnectParams {
+                step: 0.2,
+                goal_sample_rate: 0.15,
+            })
+            .unwrap();
+            let budget = Budget::iterations(4000);
+            let mut times = Vec::new();
+            for _ in 0..20 {
+                for seed in 1..=100 {
+                    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                    let t = std::time::Instant::now();
+                    let ok = connect.solve(&problem, &mut rng, &budget).is_ok();
+                    times.push(t.elapsed().as_secs_f64());
+                    black_box(ok);
+                }
+            }
+            times.sort_by(f64::total_cmp);
+            eprintln!(
+                "median solve {:.2} us, mean {:.2} us",
+                times[times.len() / 2] * 1e6,
+                times.iter().sum::<f64>() / times.len() as f64 * 1e6
+            );
+            2000
+        }
         other => {
-            eprintln!("unknown workload {other:?}: build, point, batch, motion or connect");
+            eprintln!("unknown workload {other:?}: build, point, batch, motion, connect or timed");
             std::process::exit(2);
         }
     };
