@@ -635,13 +635,14 @@ impl<const N: usize> JointSpaceChecker<N> {
     /// [`LANES`] parameters the half-width certified free there, `≤ 0` in
     /// contact; it may stop at `enough`, beyond which that point covers
     /// nothing more. Cuts uncovered pieces at interior points, depth
-    /// first, [`LANES`] points a batch: up to [`LANES`] pieces at their
-    /// middles, or fewer pieces at several evenly spaced points each.
+    /// first, [`LANES`] points a batch: up to [`LANES`] pieces one point
+    /// each, or fewer pieces several points each, spread over the part of
+    /// each piece its end points' radii leave uncovered (docs/arm.md).
     fn cover(mut radius: impl FnMut(&[f64; LANES], &[f64; LANES], &mut [f64; LANES])) -> bool {
         // First batch: the two ends and two interior points, a third apart.
         let ts = [0.0, 1.0, 1.0 / 3.0, 2.0 / 3.0];
         let mut h = [0.0; LANES];
-        radius(&ts, &[1.0 / 3.0; LANES], &mut h);
+        radius(&ts, &[FIRST_ENOUGH; LANES], &mut h);
         if h.iter().any(|&x| !is_positive(x)) {
             return false;
         }
@@ -687,15 +688,16 @@ impl<const N: usize> JointSpaceChecker<N> {
                 let mut enough = [0.0; LANES];
                 let mut l = 0;
                 for p in 0..take {
-                    let (t0, _, t1, _) = pieces[p];
-                    // The sub-pieces' width: a radius that covers the
-                    // sub-pieces on either side of a point.
-                    let width = (t1 - t0) / (n[p] + 1) as f64;
-                    for i in 1..=n[p] {
-                        ts[l] = t0 + i as f64 * width;
-                        enough[l] = width;
-                        l += 1;
-                    }
+                    let (t0, h0, t1, h1) = pieces[p];
+                    place_points(
+                        t0,
+                        h0,
+                        t1,
+                        h1,
+                        &mut ts[l..l + n[p]],
+                        &mut enough[l..l + n[p]],
+                    );
+                    l += n[p];
                 }
                 let mut hm = [0.0; LANES];
                 radius(&ts, &enough, &mut hm);
@@ -1057,6 +1059,70 @@ fn overlap(h0: f64, h1: f64, gap: f64) -> bool {
     h0 + h1 > gap * (1.0 + COVER_SLACK)
 }
 
+/// The first batch's `enough`: its points are a third apart, and two
+/// neighbours capped at a quarter still overlap by half a spacing, while a
+/// cap below a third lets more of the fast path's cheap bounds clear it
+/// (docs/performance.md, `armcover`).
+const FIRST_ENOUGH: f64 = 0.25;
+
+/// The smallest radius a new point needs to join a checked neighbour `gap`
+/// away whose radius is `h` under [`overlap`], with as much slack again to
+/// spare: the `enough` to ask for there (a larger cap only costs kernels).
+#[inline(always)]
+fn reach(gap: f64, h: f64) -> f64 {
+    gap * (1.0 + 2.0 * COVER_SLACK) - h
+}
+
+/// Where to check the uncovered piece between checked points `t0 < t1`
+/// (radii `h0`, `h1`): `ts.len()` points in increasing order, and each
+/// one's `enough`. The points go where the end points' radii leave the
+/// piece uncovered, `[t0 + h0, t1 − h1]`: with three or more points, one
+/// on each boundary (it joins its end's piece whenever its own radius is
+/// positive) and the rest evenly between; with one or two, evenly inside
+/// it, so a contact in the gap is landed on rather than only approached.
+/// When the radii leave no such gap (their sum is within [`COVER_SLACK`]
+/// of the width, or rounding puts a boundary outside the piece), evenly
+/// over the whole piece.
+#[inline(always)]
+fn place_points(t0: f64, h0: f64, t1: f64, h1: f64, ts: &mut [f64], enough: &mut [f64]) {
+    let n = ts.len();
+    let (lo, hi) = (t0 + h0, t1 - h1);
+    if t0 < lo && lo < hi && hi < t1 {
+        if n >= 3 {
+            let width = (hi - lo) / (n - 1) as f64;
+            for i in 0..n {
+                ts[i] = if i == n - 1 {
+                    hi
+                } else {
+                    lo + i as f64 * width
+                };
+                enough[i] = width;
+            }
+            enough[0] = enough[0].max(reach(lo - t0, h0));
+            enough[n - 1] = enough[n - 1].max(reach(t1 - hi, h1));
+        } else {
+            // An interior point's neighbours are the gap's other points or
+            // the piece's ends, whose radii stop at the boundaries.
+            let width = (hi - lo) / (n + 1) as f64;
+            for i in 0..n {
+                let m = lo + (i + 1) as f64 * width;
+                ts[i] = m;
+                enough[i] = reach(width, 0.0)
+                    .max(reach(m - t0, h0))
+                    .max(reach(t1 - m, h1));
+            }
+        }
+        return;
+    }
+    // The sub-pieces' width: a radius that covers the sub-pieces on either
+    // side of a point.
+    let width = (t1 - t0) / (n + 1) as f64;
+    for i in 0..n {
+        ts[i] = t0 + (i + 1) as f64 * width;
+        enough[i] = width;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::{JointSpaceChecker, LANES};
@@ -1090,28 +1156,20 @@ mod tests {
     }
 
     /// Whether the open intervals `(t − h, t + h)` cover `[0, 1]`, checked
-    /// independently of the cover's own bookkeeping.
+    /// independently of the cover's own bookkeeping: the checked points in
+    /// order run from 0 to 1 and every two neighbours' intervals overlap,
+    /// `t₂ − t₁ < h₁ + h₂`. (Not by comparing `t − h` with `t + h`: those
+    /// round at the ulp of `t`, more than the overlap a cover capped at
+    /// just enough keeps on a narrow piece; the difference of two near
+    /// parameters is exact.)
     fn covers(seen: &[(f64, f64)]) -> bool {
-        let mut pieces: Vec<(f64, f64)> = seen
-            .iter()
-            .filter(|(_, h)| *h > 0.0)
-            .map(|&(t, h)| (t - h, t + h))
-            .collect();
-        pieces.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let Some(&(first, _)) = pieces.first() else {
-            return false;
-        };
-        if first >= 0.0 {
-            return false;
-        }
-        let mut reach = f64::NEG_INFINITY;
-        for (lo, hi) in pieces {
-            if reach > f64::NEG_INFINITY && lo >= reach {
-                return false;
-            }
-            reach = f64::max(reach, hi);
-        }
-        reach > 1.0
+        let mut points = seen.to_vec();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        points.dedup_by(|b, a| a.0 == b.0 && a.1 == b.1);
+        points.first().is_some_and(|p| p.0 == 0.0)
+            && points.last().is_some_and(|p| p.0 == 1.0)
+            && points.iter().all(|p| p.1 > 0.0)
+            && points.windows(2).all(|w| w[1].0 - w[0].0 < w[0].1 + w[1].1)
     }
 
     #[test]
@@ -1152,5 +1210,85 @@ mod tests {
             assert!(w[0] < w[1], "{second:?}");
         }
         assert!(second[0] > 1.0 / 3.0 && second[LANES - 1] < 2.0 / 3.0);
+        // Radius-aware: the outer two lie on the boundaries of the pieces
+        // t = 1/3 and 2/3 certify, where the gap begins and ends.
+        let (h13, h23) = (seen[2].1, seen[3].1);
+        assert_eq!(second[0], 1.0 / 3.0 + h13);
+        assert_eq!(second[LANES - 1], 2.0 / 3.0 - h23);
+    }
+
+    /// A small deterministic generator for the randomised cover tests.
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    #[test]
+    fn random_clearances_are_covered_when_free_and_never_passed_when_blocked() {
+        let mut rng = Lcg(7);
+        let (mut free, mut blocked) = (0, 0);
+        for _ in 0..3000 {
+            // One to three contacts anywhere in [−0.5, 1.5], a clearance
+            // of slope `slope` ≤ 1 (the certified radius is never above the
+            // distance to a contact), a margin sometimes.
+            let count = 1 + (3.0 * rng.next()) as usize;
+            let contacts: Vec<f64> = (0..count).map(|_| -0.5 + 2.0 * rng.next()).collect();
+            let slope = 0.05 + 0.95 * rng.next();
+            let margin = if rng.next() < 0.3 {
+                0.01 * rng.next()
+            } else {
+                0.0
+            };
+            let inside = contacts
+                .iter()
+                .any(|c| (-margin..=1.0 + margin).contains(c));
+            let (ok, seen, _) = run_cover(|t| slope * 0.999 * clearance(&contacts, margin)(t));
+            if inside {
+                assert!(!ok, "contact in {contacts:?} (margin {margin}) passed");
+                blocked += 1;
+            } else if ok {
+                assert!(covers(&seen), "free without a cover: {contacts:?}");
+                free += 1;
+            }
+        }
+        assert!(
+            free > 500 && blocked > 500,
+            "a mix: {free} free, {blocked} blocked"
+        );
+    }
+
+    #[test]
+    fn a_radius_too_small_everywhere_bails_out_on_evaluations() {
+        // Positive everywhere (free) but needing ~10⁹ points: the cover
+        // gives up, blocked, after its 200 000 evaluations.
+        let (ok, seen, _) = run_cover(|_| 1e-9);
+        assert!(!ok);
+        assert!(
+            seen.len() > 200_000 && seen.len() <= 200_000 + 2 * LANES,
+            "{}",
+            seen.len()
+        );
+    }
+
+    #[test]
+    fn a_radius_shrinking_to_an_unchecked_zero_bails_out_on_width() {
+        // A contact exactly at c that no checked point lands on: the
+        // pieces around it shrink geometrically, and the cover gives up
+        // when one is narrower than 1e-12, long before 200 000 evaluations.
+        let c = 0.123_456_789_012_345_6;
+        let (ok, seen, _) = run_cover(|t| 0.5 * (t - c).abs());
+        assert!(!ok);
+        assert!(
+            seen.iter().all(|&(_, h)| h > 0.0),
+            "a contact was landed on"
+        );
+        assert!(seen.len() < 10_000, "{} evaluations", seen.len());
     }
 }

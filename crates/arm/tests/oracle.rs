@@ -55,6 +55,10 @@ fn point_validity_agrees_with_the_oracle_near_obstacles() {
 #[test]
 fn certified_motion_is_never_free_where_the_oracle_collides() {
     let c5 = JointSpaceChecker::jaka_c5(&scene()).unwrap();
+    // The generic path's cover (parry distances, never capped) on every
+    // tenth motion: its answers are certified the same way.
+    let generic = c5.clone().with_path(CheckPath::Generic);
+    let (mut generic_free, mut generic_blocked) = (0, 0);
     let boxes = scene_boxes();
     let mut rng = Rng(2);
     let lim = limits();
@@ -87,10 +91,22 @@ fn certified_motion_is_never_free_where_the_oracle_collides() {
                 "certified free, oracle collides: {a:?} -> {b:?}"
             );
         }
+        if tried % 10 == 0 {
+            if generic.motion_valid(&a, &b) {
+                generic_free += 1;
+                assert_eq!(
+                    collision, None,
+                    "generic certified free, oracle collides: {a:?} -> {b:?}"
+                );
+            } else {
+                generic_blocked += 1;
+            }
+        }
     }
     eprintln!(
-        "{tried} motions: {said_free} certified free, {oracle_blocked} blocked by the oracle, {caught} of them reported blocked"
+        "{tried} motions: {said_free} certified free, {oracle_blocked} blocked by the oracle, {caught} of them reported blocked; generic path {generic_free} free, {generic_blocked} blocked"
     );
+    assert!(generic_free > 0 && generic_blocked > 0, "a generic mix");
     assert_eq!(caught, oracle_blocked);
     assert!(
         said_free > tried / 10 && oracle_blocked > tried / 10,
