@@ -676,10 +676,10 @@ impl<const N: usize> JointSpaceChecker<N> {
                 pieces[..take].copy_from_slice(&stack[from..]);
                 stack.truncate(from);
                 // Every lane does work: fewer pieces than lanes share the
-                // lanes out, each piece cut at `n` evenly spaced interior
-                // points (the midpoint when n = 1), so a lone uncovered
-                // piece gets four points in one batch instead of one point
-                // a batch. `n[p]`: piece p's points, lanes in piece order.
+                // lanes out, each piece cut at `n` points (`place_points`),
+                // so a lone uncovered piece gets four points in one batch
+                // instead of one point a batch. `n[p]`: piece p's points,
+                // lanes in piece order.
                 let mut n = [0usize; LANES];
                 for (p, count) in n.iter_mut().enumerate().take(take) {
                     *count = LANES / take + usize::from(p < LANES % take);
