@@ -36,31 +36,6 @@ pub trait MotionValidity<const N: usize> {
 
     /// Whether the answer is exact or certified, and how.
     fn motion_check(&self) -> MotionCheck;
-
-    /// How many of the consecutive motions `chain[0] → chain[1]`,
-    /// `chain[1] → chain[2]`, … are valid before the first that is not
-    /// (`chain.len() − 1` when all are; 0 for fewer than two states): each
-    /// answer is [`motion_valid`](Self::motion_valid)'s for that motion.
-    ///
-    /// RRT-Connect's CONNECT asks this of its steps toward a target. The
-    /// default asks `motion_valid` of each in turn and stops at the first
-    /// invalid one; a checker that certifies motions from certificates at
-    /// their end states may check each state of the chain once instead of
-    /// once for each of the two motions that meet there.
-    fn valid_prefix(&self, chain: &[[f64; N]]) -> usize {
-        chain
-            .windows(2)
-            .take_while(|w| self.motion_valid(&w[0], &w[1]))
-            .count()
-    }
-
-    /// How many motions a caller stepping toward a target should ask of
-    /// [`valid_prefix`](Self::valid_prefix) at once. 1 (the default) for a
-    /// checker that gains nothing from chains: the steps beyond a blocked
-    /// one are work thrown away, since each is steered from the one before.
-    fn chain_steps(&self) -> usize {
-        1
-    }
 }
 
 /// Distance from collision, in the world's length unit.
@@ -72,41 +47,4 @@ pub trait Clearance<const N: usize> {
     /// The smallest clearance along the motion from `a` to `b` (0 when it
     /// touches an obstacle).
     fn motion_clearance(&self, a: &[f64; N], b: &[f64; N]) -> f64;
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{MotionCheck, MotionValidity};
-    use std::cell::Cell;
-
-    /// Motions on a line, blocked where they cross x = 3; counts its calls.
-    struct Wall {
-        calls: Cell<usize>,
-    }
-
-    impl MotionValidity<1> for Wall {
-        fn motion_valid(&self, a: &[f64; 1], b: &[f64; 1]) -> bool {
-            self.calls.set(self.calls.get() + 1);
-            a[0].max(b[0]) < 3.0
-        }
-
-        fn motion_check(&self) -> MotionCheck {
-            MotionCheck::Exact
-        }
-    }
-
-    #[test]
-    fn the_default_prefix_asks_each_motion_until_the_first_blocked_one() {
-        let wall = Wall {
-            calls: Cell::new(0),
-        };
-        let chain = [[0.0], [1.0], [2.0], [3.5], [4.0], [5.0]];
-        assert_eq!(wall.valid_prefix(&chain), 2);
-        // The two free motions and the blocked one; none after it.
-        assert_eq!(wall.calls.get(), 3);
-        assert_eq!(wall.valid_prefix(&chain[..3]), 2);
-        assert_eq!(wall.valid_prefix(&chain[..1]), 0);
-        assert_eq!(wall.valid_prefix(&[]), 0);
-        assert_eq!(wall.valid_prefix(&chain[3..]), 0);
-    }
 }

@@ -113,12 +113,6 @@ impl<G> RrtConnect<G> {
     }
 }
 
-/// Most steps of a connection asked of the checker at once (it may ask for
-/// fewer: [`MotionValidity::chain_steps`]): enough for most connections in
-/// one chain (on the C5's two-barrier scene they average under four steps),
-/// few enough to keep the chain on the stack.
-const CHAIN: usize = 8;
-
 /// One of the two trees with its index.
 struct Side<const N: usize> {
     tree: Tree<N>,
@@ -215,40 +209,25 @@ where
 
             // Connect tree b to q_new: step after checked step from its
             // nearest node, until q_new is reached or a step is blocked.
-            // The steps are asked of the checker a chain at a time, as many
-            // as it asks for (the same motions in the same order as one by
-            // one), so a checker may reuse what it learns at a state for
-            // both steps that meet there. Steering is sequential, so a chain
-            // steered past its first blocked step is time lost: one step
-            // for a checker that gains nothing from chains.
-            let chain_steps = world.chain_steps().clamp(1, CHAIN);
             let (mut at, _) = sides[b].index.nearest(&q_new);
             let reached = loop {
                 let from = sides[b].tree.nodes[at];
                 if from == q_new {
                     break Some(at);
                 }
-                let mut chain = [from; CHAIN + 1];
-                let mut steps = 0;
-                while steps < chain_steps && chain[steps] != q_new {
-                    ticks += 1;
-                    if clock.expired(ticks) {
-                        return Err(PlanError::TimeExhausted {
-                            stats,
-                            elapsed: clock.elapsed(),
-                        });
-                    }
-                    chain[steps + 1] = steer(&chain[steps], &q_new, step);
-                    steps += 1;
+                ticks += 1;
+                if clock.expired(ticks) {
+                    return Err(PlanError::TimeExhausted {
+                        stats,
+                        elapsed: clock.elapsed(),
+                    });
                 }
-                let valid = world.valid_prefix(&chain[..=steps]);
-                stats.collision_checks += (valid + 1).min(steps) as u64;
-                for q in &chain[1..=valid] {
-                    at = sides[b].push(*q, at)?;
-                }
-                if valid < steps {
+                let q = steer(&from, &q_new, step);
+                stats.collision_checks += 1;
+                if !world.motion_valid(&from, &q) {
                     break None;
                 }
+                at = sides[b].push(q, at)?;
             };
             if let Some(new_b) = reached {
                 let (start_leaf, goal_leaf) = if a == 0 {

@@ -84,14 +84,6 @@ impl MotionValidity<6> for ArmWorld {
     fn motion_check(&self) -> MotionCheck {
         self.checker.motion_check()
     }
-
-    fn valid_prefix(&self, chain: &[[f64; 6]]) -> usize {
-        self.checker.valid_prefix(chain)
-    }
-
-    fn chain_steps(&self) -> usize {
-        self.checker.chain_steps()
-    }
 }
 
 impl Clearance<6> for ArmWorld {
