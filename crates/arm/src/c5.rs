@@ -482,6 +482,24 @@ fn gap_and_reach<const L: usize, const K: usize, B: std::ops::Index<usize, Outpu
     (gap2, reach2)
 }
 
+/// The box around capsule `c`'s segment (not widened), in lanes.
+#[inline(always)]
+fn segment_box<const L: usize, const K: usize>(
+    e: &Ends<L, K>,
+    c: usize,
+) -> (Lanes3<L, K>, Lanes3<L, K>) {
+    let (a, b) = (&e.a[c], &e.b[c]);
+    let mut lo = [[0.0; L]; K];
+    let mut hi = [[0.0; L]; K];
+    for k in 0..K {
+        for l in 0..L {
+            lo[k][l] = min(a[k][l], b[k][l]);
+            hi[k][l] = max(a[k][l], b[k][l]);
+        }
+    }
+    (lo, hi)
+}
+
 /// Whether some lane has `x ≤ y`.
 #[inline(always)]
 fn any_within<const L: usize>(x: &[f64; L], y: &[f64; L]) -> bool {
@@ -1297,17 +1315,6 @@ impl C5Fast {
         frames.advance(self, 6);
         let e = &frames.ends;
         let mut h = *enough;
-        let mut lo = [[[0.0; L]; K]; MAX_CAPS];
-        let mut hi = [[[0.0; L]; K]; MAX_CAPS];
-        for c in 0..MAX_CAPS {
-            for k in 0..K {
-                for l in 0..L {
-                    let (u, v) = (e.a[c][k][l], e.b[c][k][l]);
-                    lo[c][k][l] = min(u, v);
-                    hi[c][k][l] = max(u, v);
-                }
-            }
-        }
         // A joint's capsules together first: when the box around them all is
         // farther from an obstacle than `enough · S + r` (the largest rate
         // and radius among them) in every lane, so is each capsule's box, and
@@ -1329,13 +1336,14 @@ impl C5Fast {
             if end - first < 2 {
                 continue;
             }
-            let (mut glo, mut ghi) = (lo[first], hi[first]);
+            let (mut glo, mut ghi) = segment_box(e, first);
             let (mut s, mut r) = (rates.cap[first], self.radius[first]);
             for c in first + 1..end {
+                let (lo, hi) = segment_box(e, c);
                 for k in 0..K {
                     for l in 0..L {
-                        glo[k][l] = min(glo[k][l], lo[c][k][l]);
-                        ghi[k][l] = max(ghi[k][l], hi[c][k][l]);
+                        glo[k][l] = min(glo[k][l], lo[k][l]);
+                        ghi[k][l] = max(ghi[k][l], hi[k][l]);
                     }
                 }
                 s = max(s, rates.cap[c]);
@@ -1365,8 +1373,12 @@ impl C5Fast {
             let s = rates.cap[c];
             let r = self.radius[c] + CULL_SLACK;
             let (olo, ohi) = (&t.lo, &t.hi);
-            // Whether the bound could lower the radius found so far.
-            let (gap2, reach2) = gap_and_reach(&lo[c], &hi[c], olo, ohi, &h, s, r);
+            // Whether the bound could lower the radius found so far. The
+            // segment's box is rebuilt from its end points here (a few
+            // minima and maxima) rather than kept in an array, which would
+            // need zeroing first.
+            let (lo, hi) = segment_box(e, c);
+            let (gap2, reach2) = gap_and_reach(&lo, &hi, olo, ohi, &h, s, r);
             if !any_within(&gap2, &reach2) {
                 continue;
             }
