@@ -15,6 +15,8 @@
 // Numeric kernels index fixed-size coordinate and lane arrays by number.
 #![allow(clippy::needless_range_loop)]
 
+use std::any::Any;
+use std::cell::Cell;
 use std::sync::Mutex;
 
 use fieldtree_kinematics::{Chain, JointKind};
@@ -160,6 +162,69 @@ pub(crate) struct Ends<const L: usize, const K: usize> {
     pub b: [Lanes3<L, K>; MAX_CAPS],
 }
 
+impl<const L: usize, const K: usize> Ends<L, K> {
+    const ZERO: Self = Self {
+        a: [[[0.0; L]; K]; MAX_CAPS],
+        b: [[[0.0; L]; K]; MAX_CAPS],
+    };
+}
+
+/// One end-point array per lane shape the checker uses, reused by every
+/// query of the thread: zeroing a fresh one cost about 4 % of a certified
+/// check's time (960 bytes twice at four lanes), and a query writes every
+/// slot it reads (see [`LaneFrames::advance`]).
+struct EndsScratch {
+    one: Ends<1, 4>,
+    two: Ends<2, 3>,
+    four: Ends<4, 3>,
+}
+
+impl EndsScratch {
+    const ZERO: Self = Self {
+        one: Ends::ZERO,
+        two: Ends::ZERO,
+        four: Ends::ZERO,
+    };
+
+    /// The array of lane shape `L`, `K` (`None` for a shape without one;
+    /// the casts are resolved at compile time).
+    #[inline(always)]
+    fn get<const L: usize, const K: usize>(&mut self) -> Option<&mut Ends<L, K>> {
+        if L == 1 && K == 4 {
+            (&mut self.one as &mut dyn Any).downcast_mut()
+        } else if L == 2 && K == 3 {
+            (&mut self.two as &mut dyn Any).downcast_mut()
+        } else if L == 4 && K == 3 {
+            (&mut self.four as &mut dyn Any).downcast_mut()
+        } else {
+            None
+        }
+    }
+}
+
+thread_local! {
+    /// Taken out for a query and put back after it (a pointer each way),
+    /// so the query's own code runs outside the thread-local's closure,
+    /// compiled with the caller's target features.
+    static ENDS: Cell<Option<Box<EndsScratch>>> = const { Cell::new(None) };
+}
+
+/// This thread's reused end-point arrays, or a fresh zeroed set on the
+/// thread's first query (the only allocation) or in a nested one; give
+/// them back with [`put_scratch`].
+#[inline(always)]
+fn take_scratch() -> Box<EndsScratch> {
+    ENDS.try_with(Cell::take)
+        .ok()
+        .flatten()
+        .unwrap_or_else(|| Box::new(EndsScratch::ZERO))
+}
+
+#[inline(always)]
+fn put_scratch(scratch: Box<EndsScratch>) {
+    let _ = ENDS.try_with(|cell| cell.set(Some(scratch)));
+}
+
 /// A motion's rates (metres of distance change per unit of the motion
 /// parameter) for the certificate: per capsule against obstacles and per
 /// pair test, in the fast path's own order.
@@ -183,8 +248,6 @@ struct LaneFrames<const L: usize, const K: usize> {
     t: Lanes3<L, K>,
     /// Joints whose frames (and capsules) are computed.
     joints: usize,
-    /// The computed capsules' end points (unused slots stay 0).
-    ends: Ends<L, K>,
 }
 
 impl<const L: usize, const K: usize> LaneFrames<L, K> {
@@ -207,10 +270,6 @@ impl<const L: usize, const K: usize> LaneFrames<L, K> {
             z: [[0.0; L]; K],
             t: [[0.0; L]; K],
             joints: 0,
-            ends: Ends {
-                a: [[[0.0; L]; K]; MAX_CAPS],
-                b: [[[0.0; L]; K]; MAX_CAPS],
-            },
         };
         for l in 0..L {
             out.x[0][l] = 1.0;
@@ -221,9 +280,13 @@ impl<const L: usize, const K: usize> LaneFrames<L, K> {
     }
 
     /// Computes the frames of the first `joints` joints and the end points
-    /// of the capsules they carry (nothing when already done).
+    /// of the capsules they carry into `ends` (nothing when already done).
+    /// The other slots of `ends` are left as they are: 0 in a fresh array,
+    /// a previous query's points in a reused one, and read by no test
+    /// before this query writes them. `ends` is an argument, not a field,
+    /// so the compiler knows its stores leave the frame alone.
     #[inline(always)]
-    fn advance(&mut self, fast: &C5Fast, joints: usize) {
+    fn advance(&mut self, fast: &C5Fast, ends: &mut Ends<L, K>, joints: usize) {
         while self.joints < joints {
             let j = self.joints;
             let (x, y, z, t) = (&mut self.x, &mut self.y, &mut self.z, &mut self.t);
@@ -250,9 +313,9 @@ impl<const L: usize, const K: usize> LaneFrames<L, K> {
                 let (p0, p1) = (&fast.p0[cap], &fast.p1[cap]);
                 for k in 0..K {
                     for l in 0..L {
-                        self.ends.a[cap][k][l] =
+                        ends.a[cap][k][l] =
                             t[k][l] + p0[0] * x[k][l] + p0[1] * y[k][l] + p0[2] * z[k][l];
-                        self.ends.b[cap][k][l] =
+                        ends.b[cap][k][l] =
                             t[k][l] + p1[0] * x[k][l] + p1[1] * y[k][l] + p1[2] * z[k][l];
                     }
                 }
@@ -1042,9 +1105,9 @@ impl C5Fast {
     /// Every capsule's world end points for `L` configurations.
     #[inline(always)]
     pub fn ends<const L: usize, const K: usize>(&self, qs: &[[f64; 6]; L]) -> Ends<L, K> {
-        let mut frames = LaneFrames::new(qs);
-        frames.advance(self, 6);
-        frames.ends
+        let mut ends = Ends::ZERO;
+        LaneFrames::new(qs).advance(self, &mut ends, 6);
+        ends
     }
 
     /// Validity of `L` configurations (limits are the caller's), with `K`
@@ -1087,7 +1150,8 @@ impl C5Fast {
         qs: &[[f64; 6]; L],
         obstacles: &Obstacles,
     ) -> [bool; L] {
-        let mut frames = LaneFrames::new(qs);
+        let mut ends = Ends::ZERO;
+        let mut frames = LaneFrames::<L, K>::new(qs);
         // Each computed capsule's box, widened by its radius and the slack.
         let mut lo = [[[0.0; L]; K]; MAX_CAPS];
         let mut hi = [[[0.0; L]; K]; MAX_CAPS];
@@ -1100,8 +1164,8 @@ impl C5Fast {
         for t in &self.obstacle_tests {
             let c = t.cap;
             if c >= boxed {
-                frames.advance(self, t.joint + 1);
-                self.widened_boxes(&frames.ends, boxed..t.caps_end, &mut lo, &mut hi);
+                frames.advance(self, &mut ends, t.joint + 1);
+                self.widened_boxes(&ends, boxed..t.caps_end, &mut lo, &mut hi);
                 boxed = t.caps_end;
             }
             let apart = separation(&lo[c], &hi[c], &t.lo, &t.hi);
@@ -1111,7 +1175,7 @@ impl C5Fast {
             }
             for l in 0..L {
                 if keep[l] <= 0.0 {
-                    let (a, b) = (lane(&frames.ends.a[c], l), lane(&frames.ends.b[c], l));
+                    let (a, b) = (lane(&ends.a[c], l), lane(&ends.b[c], l));
                     if self.capsule_touches(&a, &b, c, t.obstacle, obstacles) {
                         start[l] = f64::INFINITY;
                     }
@@ -1121,9 +1185,9 @@ impl C5Fast {
                 return [false; L];
             }
         }
-        frames.advance(self, 6);
-        self.widened_boxes(&frames.ends, boxed..self.caps.len(), &mut lo, &mut hi);
-        let e = &frames.ends;
+        frames.advance(self, &mut ends, 6);
+        self.widened_boxes(&ends, boxed..self.caps.len(), &mut lo, &mut hi);
+        let e = &ends;
         let mid = Self::midpoints(e);
         for t in &self.pair_tests {
             let b = t.b;
@@ -1310,10 +1374,31 @@ impl C5Fast {
         rates: &Rates,
         enough: &[f64; L],
     ) -> [f64; L] {
-        // The frames' own end points, not a copy (`ends` returns by value).
-        let mut frames = LaneFrames::<L, K>::new(qs);
-        frames.advance(self, 6);
-        let e = &frames.ends;
+        let mut scratch = take_scratch();
+        let h = match scratch.get::<L, K>() {
+            Some(ends) => {
+                LaneFrames::<L, K>::new(qs).advance(self, ends, 6);
+                self.safe_radii_of(ends, obstacles, rates, enough)
+            }
+            None => {
+                let mut ends = Ends::ZERO;
+                LaneFrames::<L, K>::new(qs).advance(self, &mut ends, 6);
+                self.safe_radii_of(&ends, obstacles, rates, enough)
+            }
+        };
+        put_scratch(scratch);
+        h
+    }
+
+    /// [`Self::safe_radii`] of the lanes whose end points are `e`.
+    #[inline(always)]
+    fn safe_radii_of<const L: usize, const K: usize>(
+        &self,
+        e: &Ends<L, K>,
+        obstacles: &Obstacles,
+        rates: &Rates,
+        enough: &[f64; L],
+    ) -> [f64; L] {
         let mut h = *enough;
         // A joint's capsules together first: when the box around them all is
         // farther from an obstacle than `enough · S + r` (the largest rate
