@@ -170,9 +170,9 @@ impl<const L: usize, const K: usize> Ends<L, K> {
 }
 
 /// One end-point array per lane shape the checker uses, reused by every
-/// query of the thread: zeroing a fresh one cost about 4 % of a certified
-/// check's time (960 bytes twice at four lanes), and a query writes every
-/// slot it reads (see [`LaneFrames::advance`]).
+/// safe-radius batch of the thread: zeroing a fresh one (960 bytes twice
+/// at four lanes) was 4 % of an RRT-Connect solve's time, and a batch
+/// writes every slot it reads (see [`LaneFrames::advance`]).
 struct EndsScratch {
     one: Ends<1, 4>,
     two: Ends<2, 3>,
