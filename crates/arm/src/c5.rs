@@ -1436,7 +1436,10 @@ impl C5Fast {
             }
             let r = r + CULL_SLACK;
             for (o, (olo, ohi)) in obstacles.aabbs.iter().enumerate() {
-                if !any(&within_reach(&glo, &ghi, olo, ohi, enough, s, r)) {
+                // Padded with a fourth 0 so `K = 4` lanes can read it (a
+                // 3-vector box indexed at 3 panicked with one lane).
+                let (olo, ohi) = (pad(olo), pad(ohi));
+                if !any(&within_reach(&glo, &ghi, &olo, &ohi, enough, s, r)) {
                     alive &= !self.group_tests[6 * o + j];
                 }
             }
@@ -1780,6 +1783,21 @@ mod tests {
             let portable = fast.safe_radii_lanes::<4, 3>(&along, obstacles, &rates, &enough);
             assert_eq!(h.map(f64::to_bits), portable.map(f64::to_bits));
             blocked += usize::from(h[0] < 0.0);
+            // The other lane shapes the cover may use (one lane, two) give
+            // each point the radius it has among four: a lane's radius
+            // depends on the others only when one of them is blocked. This
+            // also runs their per-thread end-point arrays.
+            if h[0] >= 0.0 {
+                for l in 0..4 {
+                    let one = fast.safe_radii::<1, 4>(&[along[l]], obstacles, &rates, &[enough[l]]);
+                    assert_eq!(one[0].to_bits(), h[l].to_bits(), "lane {l}");
+                }
+                for pair in [[0, 1], [2, 3]] {
+                    let qs = pair.map(|l| along[l]);
+                    let two = fast.safe_radii::<2, 3>(&qs, obstacles, &rates, &[enough[0]; 2]);
+                    assert_eq!(two.map(f64::to_bits), pair.map(|l| h[l].to_bits()));
+                }
+            }
         }
         assert!(
             free > 100 && free < 1900,
