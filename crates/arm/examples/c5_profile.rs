@@ -30,6 +30,14 @@ fn main() {
     let (qs, steps) = configurations_and_steps(&c5);
     let (start, goal) = (start(), goal(&c5));
     const ROUNDS: usize = 20;
+    // The arm bench's RRT-Connect on the two-barrier problem (`connect`, `timed`).
+    let problem = Problem::new(&c5, start, goal);
+    let connect = RrtConnect::new(RrtConnectParams {
+        step: 0.2,
+        goal_sample_rate: 0.15,
+    })
+    .unwrap();
+    let budget = Budget::iterations(4000);
     let count = match what.as_str() {
         "build" => 0,
         "point" => {
@@ -65,13 +73,6 @@ fn main() {
             ROUNDS * steps.len()
         }
         "connect" => {
-            let problem = Problem::new(&c5, start, goal);
-            let connect = RrtConnect::new(RrtConnectParams {
-                step: 0.2,
-                goal_sample_rate: 0.15,
-            })
-            .unwrap();
-            let budget = Budget::iterations(4000);
             let mut solved = 0;
             // FNV-1a over every solved path's waypoint bits: a change of
             // any answer of the motion check changes some path, so equal
@@ -93,13 +94,6 @@ fn main() {
             100
         }
         "timed" => {
-            let problem = Problem::new(&c5, start, goal);
-            let connect = RrtConnect::new(RrtConnectParams {
-                step: 0.2,
-                goal_sample_rate: 0.15,
-            })
-            .unwrap();
-            let budget = Budget::iterations(4000);
             let mut times = Vec::new();
             for _ in 0..20 {
                 for seed in 1..=100 {
