@@ -1681,6 +1681,59 @@ impl C5Fast {
             out.pair[p] = self.pair_distance(pair, |c| e[c], PAIR_EXACT_BELOW);
         }
     }
+
+    /// The DH lengths `a` and `d` (for the f32 screen, which rounds its own
+    /// copy of this data once).
+    pub(crate) fn dh_lengths(&self) -> ([f64; 6], [f64; 6]) {
+        (self.a, self.d)
+    }
+
+    /// `joint_caps()[j].0..joint_caps()[j].1`: the capsules joint `j` carries.
+    pub(crate) fn joint_caps(&self) -> [(usize, usize); 6] {
+        self.joint_caps
+    }
+
+    /// How many moving capsules there are.
+    pub(crate) fn capsule_count(&self) -> usize {
+        self.caps.len()
+    }
+
+    /// Capsule `c`'s carrier joint, segment ends in that joint's frame, radius.
+    pub(crate) fn capsule(&self, c: usize) -> (usize, V3, V3, f64) {
+        let cap = &self.caps[c];
+        (cap.joint, cap.p0, cap.p1, cap.radius)
+    }
+
+    /// The capsule–obstacle tests `(capsule, obstacle)` in validity's order.
+    pub(crate) fn obstacle_test_order(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.obstacle_tests.iter().map(|t| (t.cap, t.obstacle))
+    }
+
+    /// The pair tests (pairs not proven apart everywhere) in validity's
+    /// order: the first shape and the second (nearer-the-tip) capsule.
+    pub(crate) fn pair_test_order(
+        &self,
+    ) -> impl Iterator<Item = (crate::screen::PairSide, usize)> + '_ {
+        use crate::screen::PairSide;
+        self.pair_tests.iter().map(|t| {
+            let side = match t.a {
+                Side::Cap(c) => PairSide::Cap(c),
+                Side::Base(i) => match self.base[i].1 {
+                    Base::Capsule { a, b, radius } => PairSide::BaseCapsule { a, b, radius },
+                    Base::Cylinder {
+                        frame,
+                        radius,
+                        half_length,
+                    } => PairSide::BaseCylinder {
+                        frame,
+                        radius,
+                        half_length,
+                    },
+                },
+            };
+            (side, t.b)
+        })
+    }
 }
 
 /// `x > 0`, false for NaN.

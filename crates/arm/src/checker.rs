@@ -19,6 +19,7 @@ use crate::error::{ArmError, Diagnosis};
 use crate::geometry::{self, V3};
 use crate::model::{RobotModel, ShapeKind};
 use crate::obstacles::{Obstacles, Solid, pose_of, robot_solid};
+use crate::screen::{C5Screen, SCREEN_LANES};
 
 /// Most shapes a checker holds (its buffers are fixed-size, so no query allocates).
 pub const MAX_SHAPES: usize = 32;
@@ -128,6 +129,8 @@ pub struct JointSpaceChecker<const N: usize> {
     pairs: Vec<ShapePair>,
     base_clearance: (f64, usize, usize),
     fast: Option<C5Fast>,
+    /// The f32 screen of the fast path, for [`Self::point_valid_each`].
+    screen: Option<C5Screen>,
     path: CheckPath,
 }
 
@@ -312,6 +315,7 @@ impl<const N: usize> JointSpaceChecker<N> {
         } else {
             None
         };
+        let screen = fast.as_ref().map(|f| C5Screen::new(f, &obstacles));
         let path = if fast.is_some() {
             CheckPath::Fast
         } else {
@@ -328,6 +332,7 @@ impl<const N: usize> JointSpaceChecker<N> {
             pairs,
             base_clearance,
             fast,
+            screen,
             path,
         })
     }
@@ -502,6 +507,73 @@ impl<const N: usize> JointSpaceChecker<N> {
             }
             _ => std::array::from_fn(|l| inside[l] && self.point_valid_generic(&qs[l])),
         }
+    }
+
+    /// Point validity of every configuration of `qs`, written to `out[i]`:
+    /// the same answers as [`PointValidity::point_valid`], configuration by
+    /// configuration, bit for bit.
+    ///
+    /// On the fast path the configurations go through the f32 screen
+    /// [`SCREEN_LANES`] at a time (the last chunk padded): each test answers
+    /// apart, touching, or unsure by a margin above its f32 rounding error,
+    /// and only the configurations the screen cannot decide take the exact
+    /// f64 check (docs/arm.md, "The f32 screen"). Otherwise one by one.
+    ///
+    /// # Returns
+    /// How many configurations the exact check decided (all of them on the
+    /// generic path): a figure of the screen's work, not of the answers.
+    ///
+    /// # Lengths
+    /// Only the common prefix is answered: `min(qs.len(), out.len())`
+    /// configurations; the rest of `out` is left as it is. No panic.
+    ///
+    /// # Example
+    /// ```
+    /// use fieldtree_arm::JointSpaceChecker;
+    /// use fieldtree_collision::WorldSpec3;
+    /// use fieldtree_core::PointValidity;
+    ///
+    /// let world: WorldSpec3 = toml::from_str(r#"
+    ///     bounds = { min = [-1.5, -1.5, -0.1], max = [1.5, 1.5, 1.5] }
+    ///     [[obstacles]]
+    ///     shape = "box"
+    ///     min = [0.5, -0.3, 0.0]
+    ///     max = [0.6, 0.3, 0.5]
+    /// "#)?;
+    /// let c5 = JointSpaceChecker::jaka_c5(&world)?;
+    /// let up = [0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0];
+    /// let qs = [up, [0.0; 6], [f64::NAN; 6]];
+    /// let mut out = [false; 3];
+    /// c5.point_valid_each(&qs, &mut out);
+    /// assert_eq!(out, [true, false, false]);
+    /// for (q, valid) in qs.iter().zip(out) {
+    ///     assert_eq!(c5.point_valid(q), valid);
+    /// }
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn point_valid_each(&self, qs: &[[f64; N]], out: &mut [bool]) -> usize {
+        let n = qs.len().min(out.len());
+        let (qs, out) = (&qs[..n], &mut out[..n]);
+        let (Some(fast), Some(screen), CheckPath::Fast) = (&self.fast, &self.screen, self.path)
+        else {
+            for (q, o) in qs.iter().zip(out.iter_mut()) {
+                *o = self.point_valid_generic(q);
+            }
+            return n;
+        };
+        let mut exact = 0;
+        for (qs, out) in qs.chunks(SCREEN_LANES).zip(out.chunks_mut(SCREEN_LANES)) {
+            // Lanes beyond the chunk, out of the limits or not finite (the
+            // limits test rejects NaN) are the screen's `decided` ones.
+            let decided: [bool; SCREEN_LANES] =
+                std::array::from_fn(|l| qs.get(l).is_none_or(|q| !self.bounds.contains(q)));
+            let q6: [[f64; 6]; SCREEN_LANES] =
+                std::array::from_fn(|l| qs.get(l).map_or([0.0; 6], Self::as6));
+            let (valid, n) = screen.valid(fast, &self.obstacles, &q6, &decided);
+            exact += n;
+            out.copy_from_slice(&valid[..out.len()]);
+        }
+        exact
     }
 
     /// Distances of [`LANES`] configurations through the checker's path.

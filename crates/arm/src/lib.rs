@@ -15,7 +15,9 @@
 //! The JAKA C5 of `robots/` (capsules fitted to JAKA's meshes, allowed
 //! pairs from its SRDF) has a fast path ([`CheckPath::Fast`]): its six
 //! frames written out for the C5's DH pattern, fused with the capsule
-//! kernels, batched in lanes ([`JointSpaceChecker::point_valid_batch`]).
+//! kernels, batched in lanes ([`JointSpaceChecker::point_valid_batch`]),
+//! and an f32 screen of eight configurations at once with the exact check
+//! behind it ([`JointSpaceChecker::point_valid_each`]).
 //! Any other URDF robot takes the generic path (chain FK and parry).
 //!
 //! Units: metres, radians.
@@ -71,6 +73,7 @@ mod error;
 mod geometry;
 mod model;
 mod obstacles;
+mod screen;
 pub mod srdf;
 
 pub use checker::{
@@ -79,3 +82,4 @@ pub use checker::{
 };
 pub use error::{ArmError, Diagnosis};
 pub use model::{JAKA_C5_SRDF, JAKA_C5_URDF, LinkShape, RobotModel, ShapeKind};
+pub use screen::SCREEN_LANES;

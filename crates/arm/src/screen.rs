@@ -1,0 +1,1094 @@
+//! The C5 f32 screen: eight configurations at once in `[f32; 8]` lanes
+//! (one AVX2 register per coordinate), every test of the exact check
+//! answered per lane as FREE (proven apart by more than [`MARGIN`]), HIT
+//! (proven touching by more than [`MARGIN`]) or UNSURE. A lane with a HIT
+//! is invalid, a lane whose every test is FREE is valid, and only the other
+//! lanes go to the exact f64 check ([`C5Fast::valid`] with one lane), so the
+//! answers are the exact check's on every configuration. The margin bounds
+//! the f32 rounding of every compared quantity ten times over; the bound is
+//! derived in docs/arm.md ("The f32 screen") and measured in the tests below.
+//!
+//! The data (DH lengths, capsules, base shapes, the test lists and their
+//! order) is [`C5Fast`]'s, read through its accessors and rounded to f32
+//! once, when the checker is built.
+
+// Numeric kernels index fixed-size coordinate and lane arrays by number.
+#![allow(clippy::needless_range_loop)]
+
+use crate::c5::{C5Fast, MAX_CAPS};
+use crate::geometry::{self, Obb, V3};
+use crate::obstacles::Obstacles;
+
+/// Configurations the f32 screen of
+/// [`JointSpaceChecker::point_valid_each`](crate::JointSpaceChecker::point_valid_each)
+/// takes at once (one AVX2 register of f32 per coordinate).
+pub const SCREEN_LANES: usize = 8;
+
+/// The screen's margin, metres: a test answers FREE or HIT only when its
+/// f32 quantity is this far on that side of contact. Ten times the bound on
+/// the f32 error of every compared quantity (docs/arm.md: 1.6e-5 m).
+pub(crate) const MARGIN: f32 = 2e-4;
+
+/// A direction component below this is replaced by it in the slab clip, so
+/// the clip divides by no zero (a shift of the segment's end by at most
+/// 1e-30 m, which no margin sees) and every parameter stays finite.
+const TINY: f32 = 1e-30;
+
+/// A squared length or denominator below this is treated as this in the
+/// segment–segment parameters: any parameter pair in `[0, 1]²` gives valid
+/// bounds (below), so only finiteness matters there.
+const TINY_SQUARED: f32 = 1e-30;
+
+const L: usize = SCREEN_LANES;
+type F = [f32; L];
+/// A lane mask: all ones (`-1`) or 0 per lane.
+type M = [i32; L];
+/// Lanes of a 3-vector, `[coordinate][lane]`.
+type P = [F; 3];
+
+/// What one lane's tests came to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Verdict {
+    /// Every test proved apart: valid.
+    Free,
+    /// Some test proved a contact: invalid.
+    Hit,
+    /// No contact proven, some test undecided: the exact check decides.
+    Unsure,
+}
+
+/// The twist pattern of [`C5Fast`] (the C5's `α(i−1)` as modified DH).
+#[derive(Debug, Clone, Copy)]
+enum Twist {
+    Zero,
+    Plus,
+    Minus,
+}
+
+const TWIST: [Twist; 6] = [
+    Twist::Zero,
+    Twist::Plus,
+    Twist::Zero,
+    Twist::Zero,
+    Twist::Plus,
+    Twist::Minus,
+];
+
+/// An oriented box in f32: centre, axes (rows: the box's x, y, z in the
+/// world), half extents.
+#[derive(Debug, Clone, Copy)]
+struct Box32 {
+    centre: [f32; 3],
+    axes: [[f32; 3]; 3],
+    half: [f32; 3],
+    aligned: bool,
+}
+
+impl Box32 {
+    fn of(obb: &Obb) -> Self {
+        Self {
+            centre: obb.centre.map(|x| x as f32),
+            axes: obb.axes.map(|a| a.map(|x| x as f32)),
+            half: obb.half.map(|x| x as f32),
+            aligned: obb.axes == [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        }
+    }
+
+    /// Lanes of points in the box's frame.
+    #[inline(always)]
+    fn local(&self, p: &P) -> P {
+        let mut d = [[0.0; L]; 3];
+        for k in 0..3 {
+            for l in 0..L {
+                d[k][l] = p[k][l] - self.centre[k];
+            }
+        }
+        if self.aligned {
+            return d;
+        }
+        let mut out = [[0.0; L]; 3];
+        for i in 0..3 {
+            let a = &self.axes[i];
+            for l in 0..L {
+                out[i][l] = a[0] * d[0][l] + a[1] * d[1][l] + a[2] * d[2][l];
+            }
+        }
+        out
+    }
+}
+
+/// The shape the second capsule of a pair test is tested against.
+#[derive(Debug, Clone, Copy)]
+enum Other {
+    /// Another moving capsule.
+    Cap(usize),
+    /// A base capsule: its segment and radius.
+    BaseCapsule {
+        a: [f32; 3],
+        b: [f32; 3],
+        radius: f32,
+    },
+    /// A base cylinder: its frame (half extents unused), radius, half length.
+    BaseCylinder {
+        frame: Box32,
+        radius: f32,
+        half_length: f32,
+    },
+}
+
+/// The first shape of a checked pair, as [`C5Fast`] hands it over.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum PairSide {
+    Cap(usize),
+    BaseCapsule {
+        a: V3,
+        b: V3,
+        radius: f64,
+    },
+    BaseCylinder {
+        frame: Obb,
+        radius: f64,
+        half_length: f64,
+    },
+}
+
+#[derive(Debug, Clone, Copy)]
+struct ObstacleTest {
+    cap: usize,
+    obstacle: usize,
+    joint: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct PairTest {
+    b: usize,
+    other: Other,
+    /// The two bounding spheres' radii summed.
+    reach: f32,
+    /// The first shape's bounding-sphere centre (a base shape's; unused for
+    /// a capsule, whose centre moves).
+    centre: [f32; 3],
+}
+
+/// The f32 screen of one C5 fast path among one set of obstacles.
+#[derive(Debug, Clone)]
+pub(crate) struct C5Screen {
+    a: [f32; 6],
+    d: [f32; 6],
+    joint_caps: [(usize, usize); 6],
+    p0: [[f32; 3]; MAX_CAPS],
+    p1: [[f32; 3]; MAX_CAPS],
+    radius: [f32; MAX_CAPS],
+    /// Per obstacle: its box, or `None` for a hull (culled only).
+    boxes: Vec<Option<Box32>>,
+    /// Per obstacle: its world bounding box.
+    aabbs: Vec<([f32; 3], [f32; 3])>,
+    obstacle_tests: Vec<ObstacleTest>,
+    pair_tests: Vec<PairTest>,
+}
+
+impl C5Screen {
+    /// The screen of `fast` among `obstacles` (the fast path's own).
+    pub fn new(fast: &C5Fast, obstacles: &Obstacles) -> Self {
+        let (a, d) = fast.dh_lengths();
+        let mut p0 = [[0.0; 3]; MAX_CAPS];
+        let mut p1 = [[0.0; 3]; MAX_CAPS];
+        let mut radius = [0.0; MAX_CAPS];
+        let mut sphere = [0.0; MAX_CAPS];
+        let mut joint_of = [0; MAX_CAPS];
+        for c in 0..fast.capsule_count() {
+            let (joint, e0, e1, r) = fast.capsule(c);
+            p0[c] = e0.map(|x| x as f32);
+            p1[c] = e1.map(|x| x as f32);
+            radius[c] = r as f32;
+            sphere[c] = (0.5 * geometry::norm(&geometry::sub(&e1, &e0)) + r) as f32;
+            joint_of[c] = joint;
+        }
+        let obstacle_tests = fast
+            .obstacle_test_order()
+            .map(|(cap, obstacle)| ObstacleTest {
+                cap,
+                obstacle,
+                joint: joint_of[cap],
+            })
+            .collect();
+        let pair_tests = fast
+            .pair_test_order()
+            .map(|(side, b)| {
+                let (other, rho, centre) = match side {
+                    PairSide::Cap(c) => (Other::Cap(c), sphere[c] as f64, [0.0; 3]),
+                    PairSide::BaseCapsule { a, b, radius } => (
+                        Other::BaseCapsule {
+                            a: a.map(|x| x as f32),
+                            b: b.map(|x| x as f32),
+                            radius: radius as f32,
+                        },
+                        0.5 * geometry::norm(&geometry::sub(&b, &a)) + radius,
+                        geometry::lerp(&a, &b, 0.5),
+                    ),
+                    PairSide::BaseCylinder {
+                        frame,
+                        radius,
+                        half_length,
+                    } => (
+                        Other::BaseCylinder {
+                            frame: Box32::of(&frame),
+                            radius: radius as f32,
+                            half_length: half_length as f32,
+                        },
+                        radius.hypot(half_length),
+                        frame.centre,
+                    ),
+                };
+                PairTest {
+                    b,
+                    other,
+                    reach: (rho + sphere[b] as f64) as f32,
+                    centre: centre.map(|x| x as f32),
+                }
+            })
+            .collect();
+        Self {
+            a: a.map(|x| x as f32),
+            d: d.map(|x| x as f32),
+            joint_caps: fast.joint_caps(),
+            p0,
+            p1,
+            radius,
+            boxes: obstacles
+                .boxes
+                .iter()
+                .map(|b| b.as_ref().map(Box32::of))
+                .collect(),
+            aabbs: obstacles
+                .aabbs
+                .iter()
+                .map(|(lo, hi)| (lo.map(|x| x as f32), hi.map(|x| x as f32)))
+                .collect(),
+            obstacle_tests,
+            pair_tests,
+        }
+    }
+
+    /// The verdicts of eight configurations; lanes marked `decided` (out of
+    /// the limits, non-finite, padding) are skipped by every test and come
+    /// back [`Verdict::Hit`]. On x86-64 CPUs with AVX2 and FMA the same
+    /// code runs compiled for them (chosen at run time; the same answers:
+    /// no operation is fused, as Rust contracts none).
+    #[inline]
+    pub fn verdicts(&self, qs: &[[f64; 6]; L], decided: &[bool; L]) -> [Verdict; L] {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: `verdicts_avx2` is safe code compiled for AVX2 and FMA;
+            // calling it is sound on a CPU with both, which was just detected.
+            return unsafe { self.verdicts_avx2(qs, decided) };
+        }
+        self.verdicts_lanes(qs, decided)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn verdicts_avx2(&self, qs: &[[f64; 6]; L], decided: &[bool; L]) -> [Verdict; L] {
+        self.verdicts_lanes(qs, decided)
+    }
+
+    #[inline(always)]
+    fn verdicts_lanes(&self, qs: &[[f64; 6]; L], decided: &[bool; L]) -> [Verdict; L] {
+        let mut frames = Frames::new(qs);
+        let mut ends = Ends {
+            a: [[[0.0; L]; 3]; MAX_CAPS],
+            b: [[[0.0; L]; 3]; MAX_CAPS],
+        };
+        // `hit`: a contact proven (or the lane not the screen's to answer);
+        // `unsure`: some test undecided.
+        let mut hit: M = decided.map(|d| -i32::from(d));
+        let mut unsure: M = [0; L];
+        for t in &self.obstacle_tests {
+            if all(&hit) {
+                return hit.map(|_| Verdict::Hit);
+            }
+            frames.advance(self, &mut ends, t.joint + 1);
+            let c = t.cap;
+            let (a, b) = (&ends.a[c], &ends.b[c]);
+            let reach = self.radius[c] + MARGIN;
+            let (olo, ohi) = &self.aabbs[t.obstacle];
+            let mut near: M = not(&hit);
+            for k in 0..3 {
+                for l in 0..L {
+                    let lo = min(a[k][l], b[k][l]) - reach;
+                    let hi = max(a[k][l], b[k][l]) + reach;
+                    near[l] &= mask((lo <= ohi[k]) & (hi >= olo[k]));
+                }
+            }
+            if !any(&near) {
+                continue;
+            }
+            let Some(obb) = &self.boxes[t.obstacle] else {
+                unsure = or(&unsure, &near);
+                continue;
+            };
+            let (free, touch) = capsule_box(obb, &obb.half, a, b, self.radius[c]);
+            for l in 0..L {
+                hit[l] |= near[l] & touch[l];
+                unsure[l] |= near[l] & !free[l] & !touch[l];
+            }
+        }
+        frames.advance(self, &mut ends, 6);
+        for t in &self.pair_tests {
+            if all(&hit) {
+                return hit.map(|_| Verdict::Hit);
+            }
+            let bi = t.b;
+            let (b0, b1) = (&ends.a[bi], &ends.b[bi]);
+            let centre: P = match t.other {
+                Other::Cap(c) => midpoint(&ends.a[c], &ends.b[c]),
+                _ => t.centre.map(|x| [x; L]),
+            };
+            let mid = midpoint(b0, b1);
+            let reach = t.reach + MARGIN;
+            let mut near: M = not(&hit);
+            let mut d2 = [0.0; L];
+            for k in 0..3 {
+                for l in 0..L {
+                    let g = mid[k][l] - centre[k][l];
+                    d2[l] += g * g;
+                }
+            }
+            for l in 0..L {
+                near[l] &= mask(d2[l] <= reach * reach);
+            }
+            if !any(&near) {
+                continue;
+            }
+            let rb = self.radius[bi];
+            let (free, touch) = match t.other {
+                Other::Cap(c) => {
+                    capsule_capsule(&ends.a[c], &ends.b[c], b0, b1, self.radius[c] + rb)
+                }
+                Other::BaseCapsule { a, b, radius } => {
+                    capsule_capsule(&a.map(|x| [x; L]), &b.map(|x| [x; L]), b0, b1, radius + rb)
+                }
+                Other::BaseCylinder {
+                    frame,
+                    radius,
+                    half_length,
+                } => capsule_cylinder(&frame, radius, half_length, b0, b1, rb),
+            };
+            for l in 0..L {
+                hit[l] |= near[l] & touch[l];
+                unsure[l] |= near[l] & !free[l] & !touch[l];
+            }
+        }
+        std::array::from_fn(|l| {
+            if hit[l] != 0 {
+                Verdict::Hit
+            } else if unsure[l] != 0 {
+                Verdict::Unsure
+            } else {
+                Verdict::Free
+            }
+        })
+    }
+
+    /// Validity of eight configurations: the screen's verdicts, and the
+    /// exact check of `fast` for the lanes it leaves unsure. `decided`
+    /// lanes come back invalid. Also returns how many lanes the exact check
+    /// decided.
+    #[inline]
+    pub fn valid(
+        &self,
+        fast: &C5Fast,
+        obstacles: &Obstacles,
+        qs: &[[f64; 6]; L],
+        decided: &[bool; L],
+    ) -> ([bool; L], usize) {
+        let verdicts = self.verdicts(qs, decided);
+        let mut exact = 0;
+        let out = std::array::from_fn(|l| match verdicts[l] {
+            Verdict::Free => true,
+            Verdict::Hit => false,
+            Verdict::Unsure => {
+                exact += 1;
+                fast.valid::<1, 4>(&[qs[l]], obstacles)[0]
+            }
+        });
+        (out, exact)
+    }
+}
+
+/// Capsule end points of the eight lanes.
+struct Ends {
+    a: [P; MAX_CAPS],
+    b: [P; MAX_CAPS],
+}
+
+/// The forward kinematics of eight configurations in f32, joint by joint
+/// on demand (as [`C5Fast`]'s: a lane set all in contact early needs no
+/// later frames). Sines and cosines are computed in f64 and rounded: a
+/// relative error of one unit roundoff each, and the f64 polynomial is the
+/// fast path's own.
+struct Frames {
+    sines: [F; 6],
+    cosines: [F; 6],
+    x: P,
+    y: P,
+    z: P,
+    t: P,
+    joints: usize,
+}
+
+impl Frames {
+    #[inline(always)]
+    fn new(qs: &[[f64; 6]; L]) -> Self {
+        let mut sines = [[0.0; L]; 6];
+        let mut cosines = [[0.0; L]; 6];
+        for j in 0..6 {
+            for l in 0..L {
+                let (s, c) = geometry::sin_cos(qs[l][j]);
+                sines[j][l] = s as f32;
+                cosines[j][l] = c as f32;
+            }
+        }
+        let mut out = Self {
+            sines,
+            cosines,
+            x: [[0.0; L]; 3],
+            y: [[0.0; L]; 3],
+            z: [[0.0; L]; 3],
+            t: [[0.0; L]; 3],
+            joints: 0,
+        };
+        out.x[0] = [1.0; L];
+        out.y[1] = [1.0; L];
+        out.z[2] = [1.0; L];
+        out
+    }
+
+    #[inline(always)]
+    fn advance(&mut self, screen: &C5Screen, ends: &mut Ends, joints: usize) {
+        while self.joints < joints {
+            let j = self.joints;
+            let (x, y, z, t) = (&mut self.x, &mut self.y, &mut self.z, &mut self.t);
+            let (y1, z1) = match TWIST[j] {
+                Twist::Zero => (*y, *z),
+                Twist::Plus => (*z, neg(y)),
+                Twist::Minus => (neg(z), *y),
+            };
+            let (aj, dj) = (screen.a[j], screen.d[j]);
+            let (s, c) = (&self.sines[j], &self.cosines[j]);
+            for k in 0..3 {
+                for l in 0..L {
+                    t[k][l] += aj * x[k][l] + dj * z1[k][l];
+                    let xn = c[l] * x[k][l] + s[l] * y1[k][l];
+                    let yn = c[l] * y1[k][l] - s[l] * x[k][l];
+                    x[k][l] = xn;
+                    y[k][l] = yn;
+                    z[k][l] = z1[k][l];
+                }
+            }
+            let (first, end) = screen.joint_caps[j];
+            for cap in first..end {
+                let (p0, p1) = (&screen.p0[cap], &screen.p1[cap]);
+                for k in 0..3 {
+                    for l in 0..L {
+                        ends.a[cap][k][l] =
+                            t[k][l] + p0[0] * x[k][l] + p0[1] * y[k][l] + p0[2] * z[k][l];
+                        ends.b[cap][k][l] =
+                            t[k][l] + p1[0] * x[k][l] + p1[1] * y[k][l] + p1[2] * z[k][l];
+                    }
+                }
+            }
+            self.joints += 1;
+        }
+    }
+}
+
+/// The parameter interval `[lo, hi]` over which the segment `c + t d` is
+/// within `±h` along one axis (`inv = 1 / d`). Each bound is, to the
+/// rounding of one subtraction and one product, exact for a face moved by
+/// at most a few units roundoff of `h + |c|` (docs/arm.md).
+#[inline(always)]
+fn slab(c: &F, inv: &F, h: f32) -> (F, F) {
+    let mut lo = [0.0; L];
+    let mut hi = [0.0; L];
+    for l in 0..L {
+        let u = (-h - c[l]) * inv[l];
+        let v = (h - c[l]) * inv[l];
+        lo[l] = min(u, v);
+        hi[l] = max(u, v);
+    }
+    (lo, hi)
+}
+
+/// Per lane, the clipped interval `[max(0, lo…), min(1, hi…)]` of three
+/// slabs (empty when the first exceeds the second).
+#[inline(always)]
+fn clip(s: [&(F, F); 3]) -> (F, F) {
+    let t0 = std::array::from_fn(|l| max(max(0.0, s[0].0[l]), max(s[1].0[l], s[2].0[l])));
+    let t1 = std::array::from_fn(|l| min(min(1.0, s[0].1[l]), min(s[1].1[l], s[2].1[l])));
+    (t0, t1)
+}
+
+/// Capsule `[a, b] ⊕ r` against the box `obb` with half extents `half`.
+/// The segment is clipped to the box widened by `r + m` on every axis
+/// (which holds every point within `r + m` of the box): an empty piece is
+/// FREE. On the piece `[t0, t1]`, the squared distance to the box
+/// `φ(t) = Σ_k max(|c_k + t d_k| − h_k, 0)²` is convex and once
+/// differentiable; two Newton steps from the middle find a `t'` near its
+/// least, and `φ(t')` is an upper bound on the least (HIT below
+/// `(r − m)²`) while the tangent at `t'`, `φ(t') + min over the piece's
+/// ends of φ'(t')(t − t')`, is a lower bound (FREE above `(r + m)²`).
+/// Returns (FREE, HIT) masks.
+#[inline(always)]
+fn capsule_box(obb: &Box32, half: &[f32; 3], a: &P, b: &P, r: f32) -> (M, M) {
+    let c = obb.local(a);
+    let e = obb.local(b);
+    let mut d = [[0.0; L]; 3];
+    let mut inv = [[0.0; L]; 3];
+    for k in 0..3 {
+        for l in 0..L {
+            let dk = e[k][l] - c[k][l];
+            d[k][l] = dk;
+            let dk = if dk.abs() < TINY { TINY } else { dk };
+            inv[k][l] = 1.0 / dk;
+        }
+    }
+    let wide: [(F, F); 3] = std::array::from_fn(|k| slab(&c[k], &inv[k], half[k] + r + MARGIN));
+    let (t0, t1) = clip([&wide[0], &wide[1], &wide[2]]);
+    let mut free = [0; L];
+    let mut touch = [0; L];
+    let (outer, inner) = ((r + MARGIN) * (r + MARGIN), (r - MARGIN) * (r - MARGIN));
+    for l in 0..L {
+        let piece = t0[l] <= t1[l];
+        // φ, φ' and φ'' at t.
+        let phi = |t: f32| {
+            let (mut f, mut f1, mut f2) = (0.0, 0.0, 0.0);
+            for k in 0..3 {
+                let x = c[k][l] + t * d[k][l];
+                let over = x.abs() - half[k];
+                let g = max(over, 0.0);
+                let sign = if x < 0.0 { -1.0 } else { 1.0 };
+                f += g * g;
+                f1 += 2.0 * g * sign * d[k][l];
+                f2 += if over > 0.0 {
+                    2.0 * d[k][l] * d[k][l]
+                } else {
+                    0.0
+                };
+            }
+            (f, f1, f2)
+        };
+        let (lo, hi) = (t0[l], max(t0[l], t1[l]));
+        let mut t = 0.5 * (lo + hi);
+        for _ in 0..2 {
+            let (_, f1, f2) = phi(t);
+            let step = if f2 > 0.0 { f1 / f2 } else { 0.0 };
+            t = min(max(t - step, lo), hi);
+        }
+        let (f, f1, _) = phi(t);
+        let drop = if f1 > 0.0 {
+            f1 * (t - lo)
+        } else {
+            -f1 * (hi - t)
+        };
+        free[l] = mask(!piece | (f - drop > outer));
+        touch[l] = mask(piece & (f < inner));
+    }
+    (free, touch)
+}
+
+/// Capsule `[b0, b1] ⊕ rb` against a base cylinder (axis z of `frame`):
+/// FREE where [`capsule_box`] proves it apart from the square prism around
+/// the cylinder, HIT where it proves it touching the square prism inside it.
+#[inline(always)]
+fn capsule_cylinder(
+    frame: &Box32,
+    radius: f32,
+    half_length: f32,
+    b0: &P,
+    b1: &P,
+    rb: f32,
+) -> (M, M) {
+    let outer = [radius, radius, half_length];
+    let (free, _) = capsule_box(frame, &outer, b0, b1, rb);
+    // The inscribed square's half side, rounded down so the prism stays
+    // inside the cylinder.
+    let side = radius * std::f32::consts::FRAC_1_SQRT_2 * (1.0 - 4.0 * f32::EPSILON);
+    let inner = [side, side, half_length];
+    let (_, touch) = capsule_box(frame, &inner, b0, b1, rb);
+    (free, touch)
+}
+
+/// The segments `[a0, a1]` and `[b0, b1]` with radii summing to `r`: FREE
+/// where a lower bound on their distance exceeds `r + m`, HIT where an
+/// upper bound is below `r − m`.
+///
+/// Closest-point parameters `(s, t)` come from Ericson's clamped solution
+/// (5.1.9) in f32, without branches; whatever their accuracy, they lie in
+/// `[0, 1]²`, so `|P(s) − Q(t)|` is an upper bound on the distance, and
+/// since `f(s, t) = |P(s) − Q(t)|²` is convex, `f(s, t) + min over the
+/// square's corners of ∇f · (corner − (s, t))` is a lower bound on its
+/// minimum (the tangent plane lies below a convex function). Both are tight
+/// when the parameters are near the optimum.
+#[inline(always)]
+fn capsule_capsule(a0: &P, a1: &P, b0: &P, b1: &P, r: f32) -> (M, M) {
+    let (lower, upper) = segment_distance_bounds(a0, a1, b0, b1);
+    (
+        std::array::from_fn(|l| mask(lower[l] > r + MARGIN)),
+        std::array::from_fn(|l| mask(upper[l] < r - MARGIN)),
+    )
+}
+
+/// A lower and an upper bound on the distance of the segments `[a0, a1]`
+/// and `[b0, b1]`, per lane ([`capsule_capsule`] says why they are bounds).
+#[inline(always)]
+fn segment_distance_bounds(a0: &P, a1: &P, b0: &P, b1: &P) -> (F, F) {
+    let mut d1 = [[0.0; L]; 3];
+    let mut d2 = [[0.0; L]; 3];
+    let mut w = [[0.0; L]; 3];
+    for k in 0..3 {
+        for l in 0..L {
+            d1[k][l] = a1[k][l] - a0[k][l];
+            d2[k][l] = b1[k][l] - b0[k][l];
+            w[k][l] = a0[k][l] - b0[k][l];
+        }
+    }
+    let aa = dot(&d1, &d1);
+    let ee = dot(&d2, &d2);
+    let bb = dot(&d1, &d2);
+    let cc = dot(&d1, &w);
+    let ff = dot(&d2, &w);
+    let mut lower = [0.0; L];
+    let mut upper = [0.0; L];
+    for l in 0..L {
+        let (a, e, b, c, f) = (aa[l], ee[l], bb[l], cc[l], ff[l]);
+        let a_safe = max(a, TINY_SQUARED);
+        let e_safe = max(e, TINY_SQUARED);
+        let denom = max(a * e - b * b, TINY_SQUARED);
+        let s = clamp01((b * f - c * e) / denom);
+        let t = (b * s + f) / e_safe;
+        let s_low = clamp01(-c / a_safe);
+        let s_high = clamp01((b - c) / a_safe);
+        // A point for a second segment: the first's nearest point to it.
+        let (s, t) = if t < 0.0 || e <= TINY_SQUARED {
+            (s_low, 0.0)
+        } else if t > 1.0 {
+            (s_high, 1.0)
+        } else {
+            (s, t)
+        };
+        // g = P(s) − Q(t); f = |g|²; ∂f/∂s = 2 d1·g, ∂f/∂t = −2 d2·g.
+        let mut g2 = 0.0;
+        let mut gs = 0.0;
+        let mut gt = 0.0;
+        for k in 0..3 {
+            let g = (a0[k][l] + s * d1[k][l]) - (b0[k][l] + t * d2[k][l]);
+            g2 += g * g;
+            gs += d1[k][l] * g;
+            gt -= d2[k][l] * g;
+        }
+        let (gs, gt) = (2.0 * gs, 2.0 * gt);
+        // The least of the linear term over the square: per parameter, the
+        // corner the gradient points away from.
+        let drop_s = if gs > 0.0 { gs * s } else { -gs * (1.0 - s) };
+        let drop_t = if gt > 0.0 { gt * t } else { -gt * (1.0 - t) };
+        let lower2 = g2 - drop_s - drop_t;
+        lower[l] = max(lower2, 0.0).sqrt();
+        upper[l] = g2.sqrt();
+    }
+    (lower, upper)
+}
+
+#[inline(always)]
+fn dot(a: &P, b: &P) -> F {
+    std::array::from_fn(|l| a[0][l] * b[0][l] + a[1][l] * b[1][l] + a[2][l] * b[2][l])
+}
+
+#[inline(always)]
+fn midpoint(a: &P, b: &P) -> P {
+    std::array::from_fn(|k| std::array::from_fn(|l| 0.5 * (a[k][l] + b[k][l])))
+}
+
+#[inline(always)]
+fn neg(v: &P) -> P {
+    v.map(|row| row.map(|x| -x))
+}
+
+#[inline(always)]
+fn clamp01(x: f32) -> f32 {
+    min(max(x, 0.0), 1.0)
+}
+
+/// The smaller of two numbers (one `minps`; a NaN gives `b`).
+#[inline(always)]
+fn min(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
+
+#[inline(always)]
+fn max(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+#[inline(always)]
+fn mask(x: bool) -> i32 {
+    -i32::from(x)
+}
+
+#[inline(always)]
+fn not(m: &M) -> M {
+    m.map(|x| !x)
+}
+
+#[inline(always)]
+fn or(a: &M, b: &M) -> M {
+    std::array::from_fn(|l| a[l] | b[l])
+}
+
+#[inline(always)]
+fn any(m: &M) -> bool {
+    m.iter().fold(0, |a, &b| a | b) != 0
+}
+
+#[inline(always)]
+fn all(m: &M) -> bool {
+    m.iter().fold(-1, |a, &b| a & b) != 0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::JointSpaceChecker;
+    use fieldtree_core::{PointValidity, StateSpace};
+
+    /// A small deterministic generator (splitmix64).
+    struct Rng(u64);
+
+    impl Rng {
+        fn next_f64(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn scale() -> usize {
+        std::env::var("ARM_ORACLE_SCALE")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1)
+    }
+
+    /// The two-barrier scene of configs/ (axis-aligned boxes), and a scene
+    /// with an oriented box and a hull (the screen's other cases).
+    fn worlds() -> [fieldtree_collision::WorldSpec3; 2] {
+        let file: toml::Table =
+            toml::from_str(include_str!("../../../configs/c5_two_barriers.toml")).unwrap();
+        let world = file["world"].as_table().unwrap();
+        let mut spec = toml::Table::new();
+        for key in ["bounds", "obstacles"] {
+            spec.insert(key.into(), world[key].clone());
+        }
+        let barriers = spec.try_into().unwrap();
+        let mixed = toml::from_str(
+            r#"
+            bounds = { min = [-1.5, -1.5, -0.1], max = [1.5, 1.5, 1.5] }
+            [[obstacles]]
+            shape = "box"
+            min = [-0.8, -0.8, -0.05]
+            max = [1.0, 0.8, -0.002]
+            [[obstacles]]
+            shape = "box"
+            min = [0.30, 0.12, -0.002]
+            max = [0.75, 0.18, 0.35]
+            [[obstacles]]
+            shape = "oriented_box"
+            center = [0.45, -0.25, 0.25]
+            size = [0.3, 0.05, 0.5]
+            rpy_deg = [10.0, 0.0, 35.0]
+            [[obstacles]]
+            shape = "convex_hull"
+            points = [[-0.4, 0.3, 0.2], [-0.3, 0.45, 0.2], [-0.35, 0.35, 0.5], [-0.25, 0.3, 0.35]]
+            "#,
+        )
+        .unwrap();
+        [barriers, mixed]
+    }
+
+    fn in_limits(c5: &JointSpaceChecker<6>, rng: &mut Rng) -> [f64; 6] {
+        let b = c5.bounds();
+        std::array::from_fn(|j| b.lower[j] + (b.upper[j] - b.lower[j]) * rng.next_f64())
+    }
+
+    fn lerp(a: &[f64; 6], b: &[f64; 6], t: f64) -> [f64; 6] {
+        std::array::from_fn(|j| a[j] + t * (b[j] - a[j]))
+    }
+
+    /// `point_valid_each` against `point_valid` one by one; the number the
+    /// exact check decided.
+    fn assert_each_equals_single(c5: &JointSpaceChecker<6>, qs: &[[f64; 6]]) -> usize {
+        let mut out = vec![false; qs.len()];
+        let exact = c5.point_valid_each(qs, &mut out);
+        for (q, &v) in qs.iter().zip(&out) {
+            assert_eq!(v, c5.point_valid(q), "{q:?}");
+        }
+        exact
+    }
+
+    #[test]
+    fn screened_answers_equal_the_exact_check_at_random_configurations() {
+        for (w, world) in worlds().iter().enumerate() {
+            let c5 = JointSpaceChecker::jaka_c5(world).unwrap();
+            let mut rng = Rng(11 + w as u64);
+            let qs: Vec<[f64; 6]> = (0..20_000 * scale())
+                .map(|_| in_limits(&c5, &mut rng))
+                .collect();
+            let valid = qs.iter().filter(|q| c5.point_valid(q)).count();
+            assert!(
+                valid > qs.len() / 10 && valid < qs.len() * 9 / 10,
+                "{valid}"
+            );
+            let exact = assert_each_equals_single(&c5, &qs);
+            // The screen decides nearly all of them alone.
+            assert!(exact * 10 < qs.len(), "world {w}: {exact} of {}", qs.len());
+        }
+    }
+
+    #[test]
+    fn screened_answers_equal_the_exact_check_along_motions() {
+        for (w, world) in worlds().iter().enumerate() {
+            let c5 = JointSpaceChecker::jaka_c5(world).unwrap();
+            let mut rng = Rng(21 + w as u64);
+            let mut qs = Vec::new();
+            for _ in 0..500 * scale() {
+                let a = in_limits(&c5, &mut rng);
+                let b = in_limits(&c5, &mut rng);
+                // A planner-sized step of 0.2 rad towards `b`, 13 points.
+                let len = (0..6).map(|j| (b[j] - a[j]).powi(2)).sum::<f64>().sqrt();
+                let b = lerp(&a, &b, 0.2 / len);
+                qs.extend((0..13).map(|i| lerp(&a, &b, i as f64 / 12.0)));
+            }
+            assert_each_equals_single(&c5, &qs);
+        }
+    }
+
+    /// Configurations within 1e-6 rad of a contact along random motions
+    /// (bisected between a valid and an invalid end), and the same motions
+    /// at 1e-1 to 1e-6 rad before and after it.
+    #[test]
+    fn screened_answers_equal_the_exact_check_next_to_contacts() {
+        const STEPS: [f64; 6] = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6];
+        for (w, world) in worlds().iter().enumerate() {
+            let c5 = JointSpaceChecker::jaka_c5(world).unwrap();
+            let mut rng = Rng(31 + w as u64);
+            let mut near = Vec::new();
+            let mut around: [Vec<[f64; 6]>; 6] = Default::default();
+            while near.len() < 2 * 300 * scale() {
+                let a = in_limits(&c5, &mut rng);
+                let b = in_limits(&c5, &mut rng);
+                if !c5.point_valid(&a) || c5.point_valid(&b) {
+                    continue;
+                }
+                let len = (0..6).map(|j| (b[j] - a[j]).powi(2)).sum::<f64>().sqrt();
+                let (mut lo, mut hi) = (0.0, 1.0);
+                while (hi - lo) * len > 1e-6 {
+                    let m = 0.5 * (lo + hi);
+                    if c5.point_valid(&lerp(&a, &b, m)) {
+                        lo = m;
+                    } else {
+                        hi = m;
+                    }
+                }
+                near.push(lerp(&a, &b, lo));
+                near.push(lerp(&a, &b, hi));
+                for (i, step) in STEPS.iter().enumerate() {
+                    for side in [-1.0, 1.0] {
+                        around[i].push(lerp(&a, &b, lo + side * step / len));
+                    }
+                }
+            }
+            let exact_near = assert_each_equals_single(&c5, &near);
+            let exact: Vec<usize> = around
+                .iter()
+                .map(|qs| assert_each_equals_single(&c5, qs))
+                .collect();
+            eprintln!(
+                "world {w}: exact check on {exact_near} of {} within 1e-6 rad of a contact; \
+                 at 1e-1 .. 1e-6 rad: {exact:?} of {} each",
+                near.len(),
+                around[0].len()
+            );
+            // Within 1e-6 rad of a contact the screen cannot decide (the
+            // exact check does); 1e-2 rad or more away it decides most.
+            assert!(
+                exact_near * 2 > near.len(),
+                "{exact_near} of {}",
+                near.len()
+            );
+            assert!(exact[5] * 2 > around[5].len(), "{exact:?}");
+            assert!(exact[0] * 4 < around[0].len(), "{exact:?}");
+            assert!(exact[1] * 2 < around[1].len(), "{exact:?}");
+        }
+    }
+
+    #[test]
+    fn lanes_out_of_limits_or_not_finite_are_invalid_among_valid_ones() {
+        let world = &worlds()[0];
+        let c5 = JointSpaceChecker::jaka_c5(world).unwrap();
+        let mut rng = Rng(41);
+        let free: Vec<[f64; 6]> = std::iter::repeat_with(|| in_limits(&c5, &mut rng))
+            .filter(|q| c5.point_valid(q))
+            .take(32)
+            .collect();
+        let upper = c5.bounds().upper;
+        let bad: [[f64; 6]; 5] = [
+            [f64::NAN; 6],
+            std::array::from_fn(|j| if j == 2 { f64::NAN } else { free[0][j] }),
+            std::array::from_fn(|j| if j == 0 { f64::INFINITY } else { free[1][j] }),
+            std::array::from_fn(|j| if j == 4 { upper[j] + 1e-9 } else { free[2][j] }),
+            [1e300; 6],
+        ];
+        for shift in 0..8 {
+            let mut qs: Vec<[f64; 6]> = free[..19].to_vec();
+            for (i, q) in bad.iter().enumerate() {
+                qs.insert((shift + 4 * i) % qs.len(), *q);
+            }
+            let mut out = vec![true; qs.len()];
+            c5.point_valid_each(&qs, &mut out);
+            for (q, &v) in qs.iter().zip(&out) {
+                assert_eq!(v, c5.point_valid(q), "{q:?}");
+            }
+            assert_eq!(out.iter().filter(|&&v| v).count(), 19);
+        }
+        // Lengths that differ: the common prefix only, the rest untouched.
+        let mut out = [true; 4];
+        assert_eq!(c5.point_valid_each(&bad[..2], &mut out), 0);
+        assert_eq!(out, [false, false, true, true]);
+        let mut out = [true; 1];
+        c5.point_valid_each(&free[..3], &mut out);
+        assert_eq!(out, [true]);
+    }
+
+    #[test]
+    fn dispatched_screen_equals_the_portable_one() {
+        for world in &worlds() {
+            let c5 = JointSpaceChecker::jaka_c5(world).unwrap();
+            let (fast, obstacles) = c5.fast_parts().unwrap();
+            let screen = &C5Screen::new(fast, obstacles);
+            let mut rng = Rng(51);
+            let mut kinds = [0; 3];
+            for i in 0..2000 {
+                let qs: [[f64; 6]; L] = std::array::from_fn(|_| in_limits(&c5, &mut rng));
+                let decided: [bool; L] = std::array::from_fn(|l| (i + l) % 11 == 0);
+                let v = screen.verdicts(&qs, &decided);
+                assert_eq!(v, screen.verdicts_lanes(&qs, &decided));
+                for x in v {
+                    kinds[x as usize] += 1;
+                }
+            }
+            assert!(kinds.iter().all(|&k| k > 0), "{kinds:?}");
+        }
+    }
+
+    /// The f32 end points of all eight lanes (every joint's frames).
+    fn ends32(screen: &C5Screen, qs: &[[f64; 6]; L]) -> Ends {
+        let mut frames = Frames::new(qs);
+        let mut ends = Ends {
+            a: [[[0.0; L]; 3]; MAX_CAPS],
+            b: [[[0.0; L]; 3]; MAX_CAPS],
+        };
+        frames.advance(screen, &mut ends, 6);
+        ends
+    }
+
+    /// The largest f32-against-f64 discrepancy of every quantity the screen
+    /// compares, over 100 000 configurations, below a tenth of the margin:
+    /// the end points (and so the midpoints of the spheres' cull), their
+    /// coordinates in each obstacle box's and the base cylinder's frame
+    /// (the slab clips' inputs), and the two bounds of a checked capsule
+    /// pair's distance within 5 cm of its radius sum, where the screen
+    /// compares them (the sub-optimal parameters' share included).
+    #[test]
+    fn f32_errors_are_below_a_tenth_of_the_margin() {
+        let world = &worlds()[1];
+        let c5 = JointSpaceChecker::jaka_c5(world).unwrap();
+        let (fast, obstacles) = c5.fast_parts().unwrap();
+        let screen = &C5Screen::new(fast, obstacles);
+        let mut rng = Rng(61);
+        let (mut end_err, mut local_err, mut upper_err, mut lower_err) = (0f64, 0f64, 0f64, 0f64);
+        let mut near_pairs = 0;
+        let n = fast.capsule_count();
+        let cylinders: Vec<Obb> = fast
+            .pair_test_order()
+            .filter_map(|(side, _)| match side {
+                PairSide::BaseCylinder { frame, .. } => Some(frame),
+                _ => None,
+            })
+            .collect();
+        let frames: Vec<Obb> = obstacles
+            .boxes
+            .iter()
+            .flatten()
+            .chain(&cylinders)
+            .copied()
+            .collect();
+        // The checked pairs of two moving capsules and their radius sums:
+        // the screen compares their distance with that sum.
+        let cap_pairs: Vec<(usize, usize, f64)> = fast
+            .pair_test_order()
+            .filter_map(|(side, b)| match side {
+                PairSide::Cap(a) => Some((a, b, fast.capsule(a).3 + fast.capsule(b).3)),
+                _ => None,
+            })
+            .collect();
+        for _ in 0..100_000 / L {
+            let qs: [[f64; 6]; L] = std::array::from_fn(|_| in_limits(&c5, &mut rng));
+            let e32 = ends32(screen, &qs);
+            let e64 = fast.ends::<L, 3>(&qs);
+            let at = |p: &P, l: usize| -> V3 { std::array::from_fn(|k| p[k][l] as f64) };
+            let at64 = |p: &[[f64; L]; 3], l: usize| -> V3 { std::array::from_fn(|k| p[k][l]) };
+            for c in 0..n {
+                for l in 0..L {
+                    for (p32, p64) in [(&e32.a[c], &e64.a[c]), (&e32.b[c], &e64.b[c])] {
+                        let (x, y) = (at(p32, l), at64(p64, l));
+                        end_err = end_err.max(geometry::norm(&geometry::sub(&x, &y)));
+                    }
+                }
+                for obb in &frames {
+                    let b32 = Box32::of(obb);
+                    let local = b32.local(&e32.a[c]);
+                    for l in 0..L {
+                        let exact = obb.local_of(&at64(&e64.a[c], l));
+                        let got = at(&local, l);
+                        local_err = local_err.max(geometry::norm(&geometry::sub(&got, &exact)));
+                    }
+                }
+            }
+            for &(a, b, r) in &cap_pairs {
+                let (w, u) = segment_distance_bounds(&e32.a[a], &e32.b[a], &e32.a[b], &e32.b[b]);
+                for l in 0..L {
+                    let (a0, a1) = (at64(&e64.a[a], l), at64(&e64.b[a], l));
+                    let (b0, b1) = (at64(&e64.a[b], l), at64(&e64.b[b], l));
+                    let d = geometry::segment_segment(&a0, &a1, &b0, &b1).0.sqrt();
+                    if (d - r).abs() < 0.05 {
+                        near_pairs += 1;
+                        upper_err = upper_err.max((u[l] as f64 - d).abs());
+                        lower_err = lower_err.max((w[l] as f64 - d).abs());
+                    }
+                }
+            }
+        }
+        let tenth = MARGIN as f64 / 10.0;
+        eprintln!(
+            "largest f32 errors, m: end points {end_err:.2e}, local coordinates {local_err:.2e}, \
+             pair distance upper {upper_err:.2e} lower {lower_err:.2e} ({near_pairs} checked \
+             pairs within 5 cm of their radius sum); m/10 = {tenth:.1e}"
+        );
+        assert!(near_pairs > 10_000, "{near_pairs}");
+        for err in [end_err, local_err, upper_err, lower_err] {
+            assert!(err < tenth, "{err:e}");
+        }
+    }
+}
