@@ -11,7 +11,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fieldtree_arm::{CheckPath, JointSpaceChecker, LANES};
+use fieldtree_arm::{CheckPath, JointSpaceChecker, LANES, SCREEN_LANES};
 use fieldtree_core::{MotionValidity, PointValidity};
 use fieldtree_planners::{Budget, Planner, Problem, Rrt, RrtConnect, RrtConnectParams, RrtParams};
 use rand::SeedableRng;
@@ -62,6 +62,24 @@ fn validity(c: &mut Criterion) {
             black_box(fast.point_valid_batch(black_box(&batch)))
         })
     });
+    // The f32 screen, eight at a time (per configuration: the time / 8);
+    // the share the exact check decided printed beside it.
+    let mut out = vec![false; qs.len()];
+    let exact = fast.point_valid_each(&qs, &mut out);
+    eprintln!(
+        "screen: the exact check decided {exact} of {} configurations",
+        qs.len()
+    );
+    group.bench_function("fast_screened_8_configurations", |b| {
+        let mut i = 0;
+        let mut out = [false; SCREEN_LANES];
+        b.iter(|| {
+            i = (i + SCREEN_LANES) & 1023;
+            let batch: [[f64; 6]; SCREEN_LANES] = std::array::from_fn(|l| qs[(i + l) & 1023]);
+            black_box(fast.point_valid_each(black_box(&batch), &mut out));
+            black_box(out)
+        })
+    });
     group.finish();
 
     // The batch's use: four configurations of one motion (t = 0, 1/3, 2/3,
@@ -76,6 +94,23 @@ fn validity(c: &mut Criterion) {
             })
         })
         .collect();
+    // Eight configurations t = 0, 1/7, .., 1 of each step, for the screen.
+    let along8: Vec<[[f64; 6]; SCREEN_LANES]> = steps
+        .iter()
+        .map(|(a, b)| {
+            std::array::from_fn(|l| {
+                let t = l as f64 / (SCREEN_LANES - 1) as f64;
+                std::array::from_fn(|i| a[i] + t * (b[i] - a[i]))
+            })
+        })
+        .collect();
+    let flat: Vec<[f64; 6]> = along8.iter().flatten().copied().collect();
+    let mut out = vec![false; flat.len()];
+    let exact = fast.point_valid_each(&flat, &mut out);
+    eprintln!(
+        "screen along the motions: the exact check decided {exact} of {} configurations",
+        flat.len()
+    );
     let mut group = c.benchmark_group("c5_point_valid_along_a_motion");
     group.bench_function("fast_4_one_by_one", |b| {
         let mut i = 0;
@@ -91,6 +126,15 @@ fn validity(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % along.len();
             black_box(fast.point_valid_batch(black_box(&along[i])))
+        })
+    });
+    group.bench_function("fast_screened_8_configurations", |b| {
+        let mut i = 0;
+        let mut out = [false; SCREEN_LANES];
+        b.iter(|| {
+            i = (i + 1) % along8.len();
+            black_box(fast.point_valid_each(black_box(&along8[i]), &mut out));
+            black_box(out)
         })
     });
     group.finish();

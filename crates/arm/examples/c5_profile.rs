@@ -6,13 +6,14 @@
 //!
 //! `cargo run --release -p fieldtree-arm --example c5_profile -- <what>`, with
 //! `<what>` one of `build` (the checker and the workload only: subtract it
-//! from the others), `point`, `batch`, `motion`, `connect`; and `timed`,
+//! from the others), `point`, `batch`, `screen` (the f32 screen, eight at
+//! a time), `motion`, `connect`; and `timed`,
 //! `connect`'s solves 20 times over, printing the median wall time of a
 //! solve (for alternating two builds; not for cachegrind).
 
 use std::hint::black_box;
 
-use fieldtree_arm::{JointSpaceChecker, LANES};
+use fieldtree_arm::{JointSpaceChecker, LANES, SCREEN_LANES};
 use fieldtree_core::{MotionValidity, PointValidity};
 use fieldtree_planners::{Budget, Planner, Problem, RrtConnect, RrtConnectParams};
 use rand::SeedableRng;
@@ -60,6 +61,21 @@ fn main() {
                 }
             }
             eprintln!("{free} free");
+            ROUNDS * qs.len()
+        }
+        "screen" => {
+            let (mut free, mut exact) = (0, 0);
+            let mut out = [false; SCREEN_LANES];
+            for _ in 0..ROUNDS {
+                for batch in qs.chunks_exact(SCREEN_LANES) {
+                    exact += black_box(c5.point_valid_each(black_box(batch), &mut out));
+                    free += out.iter().filter(|&&x| x).count();
+                }
+            }
+            eprintln!(
+                "{free} free; the exact check decided {exact} of {}",
+                ROUNDS * qs.len()
+            );
             ROUNDS * qs.len()
         }
         "motion" => {
@@ -113,7 +129,9 @@ fn main() {
             2000
         }
         other => {
-            eprintln!("unknown workload {other:?}: build, point, batch, motion, connect or timed");
+            eprintln!(
+                "unknown workload {other:?}: build, point, batch, screen, motion, connect or timed"
+            );
             std::process::exit(2);
         }
     };

@@ -26,8 +26,9 @@ pub const SCREEN_LANES: usize = 8;
 
 /// The screen's margin, metres: a test answers FREE or HIT only when its
 /// f32 quantity is this far on that side of contact. Ten times the bound on
-/// the f32 error of every compared quantity (docs/arm.md: 1.6e-5 m).
-pub(crate) const MARGIN: f32 = 2e-4;
+/// the f32 error of every compared quantity (docs/arm.md, "The f32 screen":
+/// 3.0e-5 m, the capsule pair's distance).
+pub(crate) const MARGIN: f32 = 3e-4;
 
 /// A direction component below this is replaced by it in the slab clip, so
 /// the clip divides by no zero (a shift of the segment's end by at most
@@ -38,6 +39,10 @@ const TINY: f32 = 1e-30;
 /// segment–segment parameters: any parameter pair in `[0, 1]²` gives valid
 /// bounds (below), so only finiteness matters there.
 const TINY_SQUARED: f32 = 1e-30;
+
+/// Halvings of the bracket of the segment–box distance's least when a
+/// Newton step from the middle leaves a lane undecided.
+const BOX_HALVINGS: usize = 10;
 
 const L: usize = SCREEN_LANES;
 type F = [f32; L];
@@ -299,65 +304,91 @@ impl C5Screen {
             a: [[[0.0; L]; 3]; MAX_CAPS],
             b: [[[0.0; L]; 3]; MAX_CAPS],
         };
-        // `hit`: a contact proven (or the lane not the screen's to answer);
-        // `unsure`: some test undecided.
-        let mut hit: M = decided.map(|d| -i32::from(d));
-        let mut unsure: M = [0; L];
-        for t in &self.obstacle_tests {
-            if all(&hit) {
-                return hit.map(|_| Verdict::Hit);
+        // Each computed capsule's box, widened by its radius and the margin.
+        let mut lo = [[[0.0; L]; 3]; MAX_CAPS];
+        let mut hi = [[[0.0; L]; 3]; MAX_CAPS];
+        let mut boxed = 0;
+        // Per lane `-∞` while the lane is open, `+∞` once a contact is
+        // proven (or the lane is not the screen's to answer): a cull's
+        // separation maxed with it keeps closed lanes out of every later
+        // test with no mask (as in `C5Fast::valid`). `unsure`: some test
+        // undecided.
+        let mut state = [f32::NEG_INFINITY; L];
+        for l in 0..L {
+            if decided[l] {
+                state[l] = f32::INFINITY;
             }
-            frames.advance(self, &mut ends, t.joint + 1);
+        }
+        let mut unsure = [false; L];
+        for t in &self.obstacle_tests {
             let c = t.cap;
-            let (a, b) = (&ends.a[c], &ends.b[c]);
-            let reach = self.radius[c] + MARGIN;
+            if c >= boxed {
+                let end = self.joint_caps[t.joint].1;
+                frames.advance(self, &mut ends, t.joint + 1);
+                for c in boxed..end {
+                    let r = self.radius[c] + MARGIN;
+                    for k in 0..3 {
+                        for l in 0..L {
+                            let (u, v) = (ends.a[c][k][l], ends.b[c][k][l]);
+                            lo[c][k][l] = min(u, v) - r;
+                            hi[c][k][l] = max(u, v) + r;
+                        }
+                    }
+                }
+                boxed = end;
+            }
             let (olo, ohi) = &self.aabbs[t.obstacle];
-            let mut near: M = not(&hit);
+            let mut keep = state;
             for k in 0..3 {
                 for l in 0..L {
-                    let lo = min(a[k][l], b[k][l]) - reach;
-                    let hi = max(a[k][l], b[k][l]) + reach;
-                    near[l] &= mask((lo <= ohi[k]) & (hi >= olo[k]));
+                    keep[l] = max(keep[l], max(lo[c][k][l] - ohi[k], olo[k] - hi[c][k][l]));
                 }
             }
-            if !any(&near) {
+            if !any_at_most_zero(&keep) {
                 continue;
             }
             let Some(obb) = &self.boxes[t.obstacle] else {
-                unsure = or(&unsure, &near);
+                for l in 0..L {
+                    unsure[l] |= keep[l] <= 0.0;
+                }
                 continue;
             };
-            let (free, touch) = capsule_box(obb, &obb.half, a, b, self.radius[c]);
-            for l in 0..L {
-                hit[l] |= near[l] & touch[l];
-                unsure[l] |= near[l] & !free[l] & !touch[l];
+            let (free, touch) = capsule_box(obb, &obb.half, &ends.a[c], &ends.b[c], self.radius[c]);
+            settle(&keep, &free, &touch, &mut state, &mut unsure);
+            if !any_at_most_zero(&state) {
+                return [Verdict::Hit; L];
             }
         }
         frames.advance(self, &mut ends, 6);
         for t in &self.pair_tests {
-            if all(&hit) {
-                return hit.map(|_| Verdict::Hit);
-            }
             let bi = t.b;
             let (b0, b1) = (&ends.a[bi], &ends.b[bi]);
-            let centre: P = match t.other {
-                Other::Cap(c) => midpoint(&ends.a[c], &ends.b[c]),
-                _ => t.centre.map(|x| [x; L]),
-            };
-            let mid = midpoint(b0, b1);
-            let reach = t.reach + MARGIN;
-            let mut near: M = not(&hit);
             let mut d2 = [0.0; L];
-            for k in 0..3 {
-                for l in 0..L {
-                    let g = mid[k][l] - centre[k][l];
-                    d2[l] += g * g;
+            match t.other {
+                Other::Cap(c) => {
+                    for k in 0..3 {
+                        for l in 0..L {
+                            let g = (b0[k][l] + b1[k][l]) - (ends.a[c][k][l] + ends.b[c][k][l]);
+                            d2[l] += g * g;
+                        }
+                    }
+                }
+                _ => {
+                    for k in 0..3 {
+                        for l in 0..L {
+                            let g = (b0[k][l] + b1[k][l]) - 2.0 * t.centre[k];
+                            d2[l] += g * g;
+                        }
+                    }
                 }
             }
+            // `d2` is four times the squared distance of the centres.
+            let reach = 2.0 * (t.reach + MARGIN);
+            let mut keep = state;
             for l in 0..L {
-                near[l] &= mask(d2[l] <= reach * reach);
+                keep[l] = max(keep[l], d2[l] - reach * reach);
             }
-            if !any(&near) {
+            if !any_at_most_zero(&keep) {
                 continue;
             }
             let rb = self.radius[bi];
@@ -366,7 +397,7 @@ impl C5Screen {
                     capsule_capsule(&ends.a[c], &ends.b[c], b0, b1, self.radius[c] + rb)
                 }
                 Other::BaseCapsule { a, b, radius } => {
-                    capsule_capsule(&a.map(|x| [x; L]), &b.map(|x| [x; L]), b0, b1, radius + rb)
+                    capsule_capsule(&splat3(&a), &splat3(&b), b0, b1, radius + rb)
                 }
                 Other::BaseCylinder {
                     frame,
@@ -374,20 +405,20 @@ impl C5Screen {
                     half_length,
                 } => capsule_cylinder(&frame, radius, half_length, b0, b1, rb),
             };
-            for l in 0..L {
-                hit[l] |= near[l] & touch[l];
-                unsure[l] |= near[l] & !free[l] & !touch[l];
+            settle(&keep, &free, &touch, &mut state, &mut unsure);
+            if !any_at_most_zero(&state) {
+                return [Verdict::Hit; L];
             }
         }
-        std::array::from_fn(|l| {
-            if hit[l] != 0 {
-                Verdict::Hit
-            } else if unsure[l] != 0 {
-                Verdict::Unsure
-            } else {
-                Verdict::Free
+        let mut out = [Verdict::Free; L];
+        for l in 0..L {
+            if state[l] > 0.0 {
+                out[l] = Verdict::Hit;
+            } else if unsure[l] {
+                out[l] = Verdict::Unsure;
             }
-        })
+        }
+        out
     }
 
     /// Validity of eight configurations: the screen's verdicts, and the
@@ -404,14 +435,17 @@ impl C5Screen {
     ) -> ([bool; L], usize) {
         let verdicts = self.verdicts(qs, decided);
         let mut exact = 0;
-        let out = std::array::from_fn(|l| match verdicts[l] {
-            Verdict::Free => true,
-            Verdict::Hit => false,
-            Verdict::Unsure => {
-                exact += 1;
-                fast.valid::<1, 4>(&[qs[l]], obstacles)[0]
-            }
-        });
+        let mut out = [false; L];
+        for l in 0..L {
+            out[l] = match verdicts[l] {
+                Verdict::Free => true,
+                Verdict::Hit => false,
+                Verdict::Unsure => {
+                    exact += 1;
+                    fast.valid::<1, 4>(&[qs[l]], obstacles)[0]
+                }
+            };
+        }
         (out, exact)
     }
 }
@@ -524,8 +558,12 @@ fn slab(c: &F, inv: &F, h: f32) -> (F, F) {
 /// slabs (empty when the first exceeds the second).
 #[inline(always)]
 fn clip(s: [&(F, F); 3]) -> (F, F) {
-    let t0 = std::array::from_fn(|l| max(max(0.0, s[0].0[l]), max(s[1].0[l], s[2].0[l])));
-    let t1 = std::array::from_fn(|l| min(min(1.0, s[0].1[l]), min(s[1].1[l], s[2].1[l])));
+    let mut t0 = [0.0; L];
+    let mut t1 = [0.0; L];
+    for l in 0..L {
+        t0[l] = max(max(0.0, s[0].0[l]), max(s[1].0[l], s[2].0[l]));
+        t1[l] = min(min(1.0, s[0].1[l]), min(s[1].1[l], s[2].1[l]));
+    }
     (t0, t1)
 }
 
@@ -534,13 +572,50 @@ fn clip(s: [&(F, F); 3]) -> (F, F) {
 /// (which holds every point within `r + m` of the box): an empty piece is
 /// FREE. On the piece `[t0, t1]`, the squared distance to the box
 /// `φ(t) = Σ_k max(|c_k + t d_k| − h_k, 0)²` is convex and once
-/// differentiable; two Newton steps from the middle find a `t'` near its
-/// least, and `φ(t')` is an upper bound on the least (HIT below
-/// `(r − m)²`) while the tangent at `t'`, `φ(t') + min over the piece's
-/// ends of φ'(t')(t − t')`, is a lower bound (FREE above `(r + m)²`).
+/// differentiable, so `φ'` is increasing; a bisection on its sign finds a
+/// bracket `[u, v]` that holds the least and a Newton step a `t'` in it.
+/// `φ(t')` is an upper bound on the least (HIT below `(r − m)²`) and the
+/// tangent at `t'`, `φ(t') + min over t in [u, v] of φ'(t')(t − t')`, a
+/// lower bound (FREE above `(r + m)²`).
 /// Returns (FREE, HIT) masks.
 #[inline(always)]
 fn capsule_box(obb: &Box32, half: &[f32; 3], a: &P, b: &P, r: f32) -> (M, M) {
+    // A Newton step from the middle of the piece decides most lanes; the
+    // bracket is narrowed to 1/1024 of the piece only when some lane is
+    // left undecided (both are bounds, so the better of each is kept).
+    let (mut lower, mut upper) = box_distance_bounds(obb, half, a, b, r + MARGIN, 0);
+    let undecided = (0..L).fold(false, |u, l| {
+        u | ((lower[l] <= r + MARGIN) & (upper[l] >= r - MARGIN))
+    });
+    if undecided {
+        let (lo, up) = box_distance_bounds(obb, half, a, b, r + MARGIN, BOX_HALVINGS);
+        for l in 0..L {
+            lower[l] = max(lower[l], lo[l]);
+            upper[l] = min(upper[l], up[l]);
+        }
+    }
+    let mut free = [0; L];
+    let mut touch = [0; L];
+    for l in 0..L {
+        free[l] = mask(lower[l] > r + MARGIN);
+        touch[l] = mask(upper[l] < r - MARGIN);
+    }
+    (free, touch)
+}
+
+/// A lower and an upper bound on the distance of the segment `[a, b]` to
+/// the box, per lane, where the segment crosses the box widened by `w`;
+/// both `+∞` where it does not (the distance is then above `w`).
+/// [`capsule_box`] says why they are bounds.
+#[inline(always)]
+fn box_distance_bounds(
+    obb: &Box32,
+    half: &[f32; 3],
+    a: &P,
+    b: &P,
+    w: f32,
+    halvings: usize,
+) -> (F, F) {
     let c = obb.local(a);
     let e = obb.local(b);
     let mut d = [[0.0; L]; 3];
@@ -553,11 +628,14 @@ fn capsule_box(obb: &Box32, half: &[f32; 3], a: &P, b: &P, r: f32) -> (M, M) {
             inv[k][l] = 1.0 / dk;
         }
     }
-    let wide: [(F, F); 3] = std::array::from_fn(|k| slab(&c[k], &inv[k], half[k] + r + MARGIN));
-    let (t0, t1) = clip([&wide[0], &wide[1], &wide[2]]);
-    let mut free = [0; L];
-    let mut touch = [0; L];
-    let (outer, inner) = ((r + MARGIN) * (r + MARGIN), (r - MARGIN) * (r - MARGIN));
+    let (x, y, z) = (
+        slab(&c[0], &inv[0], half[0] + w),
+        slab(&c[1], &inv[1], half[1] + w),
+        slab(&c[2], &inv[2], half[2] + w),
+    );
+    let (t0, t1) = clip([&x, &y, &z]);
+    let mut lower = [f32::INFINITY; L];
+    let mut upper = [f32::INFINITY; L];
     for l in 0..L {
         let piece = t0[l] <= t1[l];
         // φ, φ' and φ'' at t.
@@ -579,22 +657,38 @@ fn capsule_box(obb: &Box32, half: &[f32; 3], a: &P, b: &P, r: f32) -> (M, M) {
             (f, f1, f2)
         };
         let (lo, hi) = (t0[l], max(t0[l], t1[l]));
-        let mut t = 0.5 * (lo + hi);
-        for _ in 0..2 {
-            let (_, f1, f2) = phi(t);
-            let step = if f2 > 0.0 { f1 / f2 } else { 0.0 };
-            t = min(max(t - step, lo), hi);
+        // φ' is increasing (φ is convex): bisect on its sign `halvings`
+        // times, then one Newton step within the bracket (exact when the
+        // bracket holds one quadratic piece).
+        let (mut u, mut v) = (lo, hi);
+        for _ in 0..halvings {
+            let m = 0.5 * (u + v);
+            let (_, f1, _) = phi(m);
+            if f1 > 0.0 {
+                v = m;
+            } else {
+                u = m;
+            }
         }
+        let t = 0.5 * (u + v);
+        let (_, f1, f2) = phi(t);
+        let step = if f2 > 0.0 { f1 / f2 } else { 0.0 };
+        let t = min(max(t - step, u), v);
+        // The least lies in `[u, v]` (φ' ≤ 0 at `u` or `u` is the piece's
+        // start; φ' > 0 at `v` or `v` its end), so the tangent is bounded
+        // below over the bracket only.
         let (f, f1, _) = phi(t);
         let drop = if f1 > 0.0 {
-            f1 * (t - lo)
+            f1 * (t - u)
         } else {
-            -f1 * (hi - t)
+            -f1 * (v - t)
         };
-        free[l] = mask(!piece | (f - drop > outer));
-        touch[l] = mask(piece & (f < inner));
+        if piece {
+            lower[l] = max(f - drop, 0.0).sqrt();
+            upper[l] = f.sqrt();
+        }
     }
-    (free, touch)
+    (lower, upper)
 }
 
 /// Capsule `[b0, b1] ⊕ rb` against a base cylinder (axis z of `frame`):
@@ -633,10 +727,13 @@ fn capsule_cylinder(
 #[inline(always)]
 fn capsule_capsule(a0: &P, a1: &P, b0: &P, b1: &P, r: f32) -> (M, M) {
     let (lower, upper) = segment_distance_bounds(a0, a1, b0, b1);
-    (
-        std::array::from_fn(|l| mask(lower[l] > r + MARGIN)),
-        std::array::from_fn(|l| mask(upper[l] < r - MARGIN)),
-    )
+    let mut free = [0; L];
+    let mut touch = [0; L];
+    for l in 0..L {
+        free[l] = mask(lower[l] > r + MARGIN);
+        touch[l] = mask(upper[l] < r - MARGIN);
+    }
+    (free, touch)
 }
 
 /// A lower and an upper bound on the distance of the segments `[a0, a1]`
@@ -682,7 +779,10 @@ fn segment_distance_bounds(a0: &P, a1: &P, b0: &P, b1: &P) -> (F, F) {
         let mut gs = 0.0;
         let mut gt = 0.0;
         for k in 0..3 {
-            let g = (a0[k][l] + s * d1[k][l]) - (b0[k][l] + t * d2[k][l]);
+            // From `w = a0 − b0`, not from the end points themselves: the
+            // terms are then a few decimetres, not metres, and so are their
+            // rounding errors (docs/arm.md).
+            let g = (w[k][l] + s * d1[k][l]) - t * d2[k][l];
             g2 += g * g;
             gs += d1[k][l] * g;
             gt -= d2[k][l] * g;
@@ -699,19 +799,52 @@ fn segment_distance_bounds(a0: &P, a1: &P, b0: &P, b1: &P) -> (F, F) {
     (lower, upper)
 }
 
+/// A lane's verdict after a test whose cull kept the lanes `keep ≤ 0`:
+/// closed on a HIT, unsure when neither FREE nor HIT.
 #[inline(always)]
-fn dot(a: &P, b: &P) -> F {
-    std::array::from_fn(|l| a[0][l] * b[0][l] + a[1][l] * b[1][l] + a[2][l] * b[2][l])
+fn settle(keep: &F, free: &M, touch: &M, state: &mut F, unsure: &mut [bool; L]) {
+    for l in 0..L {
+        let kept = keep[l] <= 0.0;
+        if kept & (touch[l] != 0) {
+            state[l] = f32::INFINITY;
+        }
+        unsure[l] |= kept & (free[l] == 0) & (touch[l] == 0);
+    }
+}
+
+/// Whether some lane is at most 0.
+#[inline(always)]
+fn any_at_most_zero(v: &F) -> bool {
+    let mut m = v[0];
+    for l in 1..L {
+        m = min(m, v[l]);
+    }
+    m <= 0.0
 }
 
 #[inline(always)]
-fn midpoint(a: &P, b: &P) -> P {
-    std::array::from_fn(|k| std::array::from_fn(|l| 0.5 * (a[k][l] + b[k][l])))
+fn splat3(v: &[f32; 3]) -> P {
+    [[v[0]; L], [v[1]; L], [v[2]; L]]
+}
+
+#[inline(always)]
+fn dot(a: &P, b: &P) -> F {
+    let mut out = [0.0; L];
+    for l in 0..L {
+        out[l] = a[0][l] * b[0][l] + a[1][l] * b[1][l] + a[2][l] * b[2][l];
+    }
+    out
 }
 
 #[inline(always)]
 fn neg(v: &P) -> P {
-    v.map(|row| row.map(|x| -x))
+    let mut out = *v;
+    for row in out.iter_mut() {
+        for x in row.iter_mut() {
+            *x = -*x;
+        }
+    }
+    out
 }
 
 #[inline(always)]
@@ -733,26 +866,6 @@ fn max(a: f32, b: f32) -> f32 {
 #[inline(always)]
 fn mask(x: bool) -> i32 {
     -i32::from(x)
-}
-
-#[inline(always)]
-fn not(m: &M) -> M {
-    m.map(|x| !x)
-}
-
-#[inline(always)]
-fn or(a: &M, b: &M) -> M {
-    std::array::from_fn(|l| a[l] | b[l])
-}
-
-#[inline(always)]
-fn any(m: &M) -> bool {
-    m.iter().fold(0, |a, &b| a | b) != 0
-}
-
-#[inline(always)]
-fn all(m: &M) -> bool {
-    m.iter().fold(-1, |a, &b| a & b) != 0
 }
 
 #[cfg(test)]
@@ -1007,9 +1120,10 @@ mod tests {
     /// compares, over 100 000 configurations, below a tenth of the margin:
     /// the end points (and so the midpoints of the spheres' cull), their
     /// coordinates in each obstacle box's and the base cylinder's frame
-    /// (the slab clips' inputs), and the two bounds of a checked capsule
-    /// pair's distance within 5 cm of its radius sum, where the screen
-    /// compares them (the sub-optimal parameters' share included).
+    /// (the slab clips' inputs), the two bounds of a checked capsule pair's
+    /// distance within 5 cm of its radius sum and of a capsule's segment to
+    /// a box within 5 cm of its radius, where the screen compares them
+    /// (the share of sub-optimal parameters included).
     #[test]
     fn f32_errors_are_below_a_tenth_of_the_margin() {
         let world = &worlds()[1];
@@ -1027,13 +1141,14 @@ mod tests {
                 _ => None,
             })
             .collect();
-        let frames: Vec<Obb> = obstacles
-            .boxes
-            .iter()
-            .flatten()
-            .chain(&cylinders)
-            .copied()
-            .collect();
+        let boxes: Vec<Obb> = obstacles.boxes.iter().flatten().copied().collect();
+        let frames: Vec<Obb> = boxes.iter().chain(&cylinders).copied().collect();
+        // The box bounds' bracket is 1/1024 of the piece, not a point: its
+        // share is one-sided (the upper bound only above, the lower only
+        // below the least), so the rounding shows on the other side; the
+        // two-sided gap is printed.
+        let (mut box_upper_below, mut box_lower_above, mut near_boxes) = (0f64, 0f64, 0);
+        let (mut box_upper_gap, mut box_lower_gap) = (0f64, 0f64);
         // The checked pairs of two moving capsules and their radius sums:
         // the screen compares their distance with that sum.
         let cap_pairs: Vec<(usize, usize, f64)> = fast
@@ -1054,6 +1169,33 @@ mod tests {
                     for (p32, p64) in [(&e32.a[c], &e64.a[c]), (&e32.b[c], &e64.b[c])] {
                         let (x, y) = (at(p32, l), at64(p64, l));
                         end_err = end_err.max(geometry::norm(&geometry::sub(&x, &y)));
+                    }
+                }
+                for obb in &boxes {
+                    let b32 = Box32::of(obb);
+                    let r = fast.capsule(c).3;
+                    let w = r as f32 + MARGIN;
+                    let (lo, up) =
+                        box_distance_bounds(&b32, &b32.half, &e32.a[c], &e32.b[c], w, BOX_HALVINGS);
+                    for l in 0..L {
+                        let d = obb
+                            .segment_distance(&at64(&e64.a[c], l), &at64(&e64.b[c], l))
+                            .0;
+                        // The bounds are of the least distance over the
+                        // piece of the segment within `w` of the box: the
+                        // segment's distance when that is at most `w`, and
+                        // above `w` otherwise (then only the lower bound
+                        // counts, and only from below).
+                        if (d - r).abs() < 0.05 && up[l].is_finite() {
+                            near_boxes += 1;
+                            let (up, lo) = (up[l] as f64, lo[l] as f64);
+                            box_lower_gap = box_lower_gap.max(d - lo);
+                            if d <= w as f64 {
+                                box_lower_above = box_lower_above.max(lo - d);
+                                box_upper_below = box_upper_below.max(d - up);
+                                box_upper_gap = box_upper_gap.max(up - d);
+                            }
+                        }
                     }
                 }
                 for obb in &frames {
@@ -1084,10 +1226,21 @@ mod tests {
         eprintln!(
             "largest f32 errors, m: end points {end_err:.2e}, local coordinates {local_err:.2e}, \
              pair distance upper {upper_err:.2e} lower {lower_err:.2e} ({near_pairs} checked \
-             pairs within 5 cm of their radius sum); m/10 = {tenth:.1e}"
+             pairs within 5 cm of their radius sum), capsule-box distance: upper below \
+             {box_upper_below:.2e}, lower above {box_lower_above:.2e} (the bracket's \
+             one-sided share: {box_upper_gap:.2e} above, {box_lower_gap:.2e} below; \
+             {near_boxes} within 5 cm of the radius); m/10 = {tenth:.1e}"
         );
+        assert!(near_boxes > 10_000, "{near_boxes}");
         assert!(near_pairs > 10_000, "{near_pairs}");
-        for err in [end_err, local_err, upper_err, lower_err] {
+        for err in [
+            end_err,
+            local_err,
+            upper_err,
+            lower_err,
+            box_upper_below,
+            box_lower_above,
+        ] {
             assert!(err < tenth, "{err:e}");
         }
     }
