@@ -815,11 +815,13 @@ fn settle(keep: &F, free: &M, touch: &M, state: &mut F, unsure: &mut [bool; L]) 
 /// Whether some lane is at most 0.
 #[inline(always)]
 fn any_at_most_zero(v: &F) -> bool {
-    let mut m = v[0];
-    for l in 1..L {
-        m = min(m, v[l]);
+    // Per-lane compares folded by OR (one packed compare and a sign-mask
+    // test), not a chain of seven minima.
+    let mut m = 0;
+    for l in 0..L {
+        m |= mask(v[l] <= 0.0);
     }
-    m <= 0.0
+    m != 0
 }
 
 #[inline(always)]
