@@ -189,7 +189,13 @@ pub(crate) struct C5Screen {
     /// Per obstacle: its world bounding box.
     aabbs: Vec<([f32; 3], [f32; 3])>,
     obstacle_tests: Vec<ObstacleTest>,
+    /// The pair tests of two moving capsules, then those of a base shape
+    /// (each in validity's order): two loops with no branch on the kind in
+    /// the cull, which every test runs.
     pair_tests: Vec<PairTest>,
+    /// Where the base shapes' pair tests start in `pair_tests`.
+    base_pairs: usize,
+    caps: usize,
 }
 
 impl C5Screen {
@@ -217,7 +223,7 @@ impl C5Screen {
                 joint: joint_of[cap],
             })
             .collect();
-        let pair_tests = fast
+        let mut pair_tests: Vec<PairTest> = fast
             .pair_test_order()
             .map(|(side, b)| {
                 let (other, rho, centre) = match side {
@@ -253,6 +259,12 @@ impl C5Screen {
                 }
             })
             .collect();
+        // Stable: each kind keeps validity's order.
+        pair_tests.sort_by_key(|t| !matches!(t.other, Other::Cap(_)));
+        let base_pairs = pair_tests
+            .iter()
+            .filter(|t| matches!(t.other, Other::Cap(_)))
+            .count();
         Self {
             a: a.map(|x| x as f32),
             d: d.map(|x| x as f32),
@@ -272,6 +284,8 @@ impl C5Screen {
                 .collect(),
             obstacle_tests,
             pair_tests,
+            base_pairs,
+            caps: fast.capsule_count(),
         }
     }
 
@@ -353,60 +367,53 @@ impl C5Screen {
                 }
                 continue;
             };
-            let (free, touch) = capsule_box(obb, &obb.half, &ends.a[c], &ends.b[c], self.radius[c]);
+            let (free, touch) = capsule_box(
+                obb,
+                &obb.half,
+                &ends.a[c],
+                &ends.b[c],
+                self.radius[c],
+                &keep,
+            );
             settle(&keep, &free, &touch, &mut state, &mut unsure);
             if !any_at_most_zero(&state) {
                 return [Verdict::Hit; L];
             }
         }
         frames.advance(self, &mut ends, 6);
-        for t in &self.pair_tests {
-            let bi = t.b;
-            let (b0, b1) = (&ends.a[bi], &ends.b[bi]);
+        // Each capsule's end points summed (twice its midpoint) once, not
+        // once per pair test that reads it.
+        let mut mid = [[[0.0; L]; 3]; MAX_CAPS];
+        for c in 0..self.caps {
+            for k in 0..3 {
+                for l in 0..L {
+                    mid[c][k][l] = ends.a[c][k][l] + ends.b[c][k][l];
+                }
+            }
+        }
+        // `d2` is four times the squared distance of the centres.
+        for t in &self.pair_tests[..self.base_pairs] {
+            let Other::Cap(c) = t.other else { continue };
             let mut d2 = [0.0; L];
-            match t.other {
-                Other::Cap(c) => {
-                    for k in 0..3 {
-                        for l in 0..L {
-                            let g = (b0[k][l] + b1[k][l]) - (ends.a[c][k][l] + ends.b[c][k][l]);
-                            d2[l] += g * g;
-                        }
-                    }
-                }
-                _ => {
-                    for k in 0..3 {
-                        for l in 0..L {
-                            let g = (b0[k][l] + b1[k][l]) - 2.0 * t.centre[k];
-                            d2[l] += g * g;
-                        }
-                    }
+            for k in 0..3 {
+                for l in 0..L {
+                    let g = mid[t.b][k][l] - mid[c][k][l];
+                    d2[l] += g * g;
                 }
             }
-            // `d2` is four times the squared distance of the centres.
-            let reach = 2.0 * (t.reach + MARGIN);
-            let mut keep = state;
-            for l in 0..L {
-                keep[l] = max(keep[l], d2[l] - reach * reach);
+            if self.pair_test(t, &d2, &ends, &mut state, &mut unsure) {
+                return [Verdict::Hit; L];
             }
-            if !any_at_most_zero(&keep) {
-                continue;
+        }
+        for t in &self.pair_tests[self.base_pairs..] {
+            let mut d2 = [0.0; L];
+            for k in 0..3 {
+                for l in 0..L {
+                    let g = mid[t.b][k][l] - 2.0 * t.centre[k];
+                    d2[l] += g * g;
+                }
             }
-            let rb = self.radius[bi];
-            let (free, touch) = match t.other {
-                Other::Cap(c) => {
-                    capsule_capsule(&ends.a[c], &ends.b[c], b0, b1, self.radius[c] + rb)
-                }
-                Other::BaseCapsule { a, b, radius } => {
-                    capsule_capsule(&splat3(&a), &splat3(&b), b0, b1, radius + rb)
-                }
-                Other::BaseCylinder {
-                    frame,
-                    radius,
-                    half_length,
-                } => capsule_cylinder(&frame, radius, half_length, b0, b1, rb),
-            };
-            settle(&keep, &free, &touch, &mut state, &mut unsure);
-            if !any_at_most_zero(&state) {
+            if self.pair_test(t, &d2, &ends, &mut state, &mut unsure) {
                 return [Verdict::Hit; L];
             }
         }
@@ -419,6 +426,43 @@ impl C5Screen {
             }
         }
         out
+    }
+
+    /// One pair test after the bounding spheres' cull (`d2`, four times the
+    /// squared distance of their centres): whether every lane is closed.
+    #[inline(always)]
+    fn pair_test(
+        &self,
+        t: &PairTest,
+        d2: &F,
+        ends: &Ends,
+        state: &mut F,
+        unsure: &mut [bool; L],
+    ) -> bool {
+        let reach = 2.0 * (t.reach + MARGIN);
+        let mut keep = *state;
+        for l in 0..L {
+            keep[l] = max(keep[l], d2[l] - reach * reach);
+        }
+        if !any_at_most_zero(&keep) {
+            return false;
+        }
+        let bi = t.b;
+        let (b0, b1) = (&ends.a[bi], &ends.b[bi]);
+        let rb = self.radius[bi];
+        let (free, touch) = match t.other {
+            Other::Cap(c) => capsule_capsule(&ends.a[c], &ends.b[c], b0, b1, self.radius[c] + rb),
+            Other::BaseCapsule { a, b, radius } => {
+                capsule_capsule(&splat3(&a), &splat3(&b), b0, b1, radius + rb)
+            }
+            Other::BaseCylinder {
+                frame,
+                radius,
+                half_length,
+            } => capsule_cylinder(&frame, radius, half_length, b0, b1, rb, &keep),
+        };
+        settle(&keep, &free, &touch, state, unsure);
+        !any_at_most_zero(state)
     }
 
     /// Validity of eight configurations: the screen's verdicts, and the
@@ -579,13 +623,14 @@ fn clip(s: [&(F, F); 3]) -> (F, F) {
 /// lower bound (FREE above `(r + m)²`).
 /// Returns (FREE, HIT) masks.
 #[inline(always)]
-fn capsule_box(obb: &Box32, half: &[f32; 3], a: &P, b: &P, r: f32) -> (M, M) {
+fn capsule_box(obb: &Box32, half: &[f32; 3], a: &P, b: &P, r: f32, keep: &F) -> (M, M) {
     // A Newton step from the middle of the piece decides most lanes; the
-    // bracket is narrowed to 1/1024 of the piece only when some lane is
-    // left undecided (both are bounds, so the better of each is kept).
+    // bracket is narrowed to 1/1024 of the piece only when some kept lane
+    // (`keep ≤ 0`; the others' answers are not read) is left undecided
+    // (both are bounds, so the better of each is kept).
     let (mut lower, mut upper) = box_distance_bounds(obb, half, a, b, r + MARGIN, 0);
     let undecided = (0..L).fold(false, |u, l| {
-        u | ((lower[l] <= r + MARGIN) & (upper[l] >= r - MARGIN))
+        u | ((keep[l] <= 0.0) & (lower[l] <= r + MARGIN) & (upper[l] >= r - MARGIN))
     });
     if undecided {
         let (lo, up) = box_distance_bounds(obb, half, a, b, r + MARGIN, BOX_HALVINGS);
@@ -634,61 +679,84 @@ fn box_distance_bounds(
         slab(&c[2], &inv[2], half[2] + w),
     );
     let (t0, t1) = clip([&x, &y, &z]);
+    // Lane-wise throughout (φ as a function of lanes, the bisection's and
+    // the clamp's branches as selects): a per-lane loop around a closure
+    // compiled to scalar code, eight calls of φ per evaluation.
+    let mut u = t0;
+    let mut v = [0.0; L];
+    for l in 0..L {
+        v[l] = max(t0[l], t1[l]);
+    }
+    // φ' is increasing (φ is convex): bisect on its sign `halvings` times,
+    // then one Newton step within the bracket (exact when the bracket
+    // holds one quadratic piece).
+    for _ in 0..halvings {
+        let mut m = [0.0; L];
+        for l in 0..L {
+            m[l] = 0.5 * (u[l] + v[l]);
+        }
+        let (_, f1, _) = box_phi(&c, &d, half, &m);
+        for l in 0..L {
+            if f1[l] > 0.0 {
+                v[l] = m[l];
+            } else {
+                u[l] = m[l];
+            }
+        }
+    }
+    let mut t = [0.0; L];
+    for l in 0..L {
+        t[l] = 0.5 * (u[l] + v[l]);
+    }
+    let (_, f1, f2) = box_phi(&c, &d, half, &t);
+    for l in 0..L {
+        let step = if f2[l] > 0.0 { f1[l] / f2[l] } else { 0.0 };
+        t[l] = min(max(t[l] - step, u[l]), v[l]);
+    }
+    // The least lies in `[u, v]` (φ' ≤ 0 at `u` or `u` is the piece's
+    // start; φ' > 0 at `v` or `v` its end), so the tangent is bounded
+    // below over the bracket only.
+    let (f, f1, _) = box_phi(&c, &d, half, &t);
     let mut lower = [f32::INFINITY; L];
     let mut upper = [f32::INFINITY; L];
     for l in 0..L {
-        let piece = t0[l] <= t1[l];
-        // φ, φ' and φ'' at t.
-        let phi = |t: f32| {
-            let (mut f, mut f1, mut f2) = (0.0, 0.0, 0.0);
-            for k in 0..3 {
-                let x = c[k][l] + t * d[k][l];
-                let over = x.abs() - half[k];
-                let g = max(over, 0.0);
-                let sign = if x < 0.0 { -1.0 } else { 1.0 };
-                f += g * g;
-                f1 += 2.0 * g * sign * d[k][l];
-                f2 += if over > 0.0 {
-                    2.0 * d[k][l] * d[k][l]
-                } else {
-                    0.0
-                };
-            }
-            (f, f1, f2)
-        };
-        let (lo, hi) = (t0[l], max(t0[l], t1[l]));
-        // φ' is increasing (φ is convex): bisect on its sign `halvings`
-        // times, then one Newton step within the bracket (exact when the
-        // bracket holds one quadratic piece).
-        let (mut u, mut v) = (lo, hi);
-        for _ in 0..halvings {
-            let m = 0.5 * (u + v);
-            let (_, f1, _) = phi(m);
-            if f1 > 0.0 {
-                v = m;
-            } else {
-                u = m;
-            }
-        }
-        let t = 0.5 * (u + v);
-        let (_, f1, f2) = phi(t);
-        let step = if f2 > 0.0 { f1 / f2 } else { 0.0 };
-        let t = min(max(t - step, u), v);
-        // The least lies in `[u, v]` (φ' ≤ 0 at `u` or `u` is the piece's
-        // start; φ' > 0 at `v` or `v` its end), so the tangent is bounded
-        // below over the bracket only.
-        let (f, f1, _) = phi(t);
-        let drop = if f1 > 0.0 {
-            f1 * (t - u)
+        let drop = if f1[l] > 0.0 {
+            f1[l] * (t[l] - u[l])
         } else {
-            -f1 * (v - t)
+            -f1[l] * (v[l] - t[l])
         };
-        if piece {
-            lower[l] = max(f - drop, 0.0).sqrt();
-            upper[l] = f.sqrt();
+        if t0[l] <= t1[l] {
+            lower[l] = max(f[l] - drop, 0.0).sqrt();
+            upper[l] = f[l].sqrt();
         }
     }
     (lower, upper)
+}
+
+/// Per lane, `φ(t) = Σ_k max(|c_k + t d_k| − h_k, 0)²` (the squared
+/// distance of the point at `t` to the box of half extents `half`) and its
+/// first and second derivatives.
+#[inline(always)]
+fn box_phi(c: &P, d: &P, half: &[f32; 3], t: &F) -> (F, F, F) {
+    let mut f = [0.0; L];
+    let mut f1 = [0.0; L];
+    let mut f2 = [0.0; L];
+    for k in 0..3 {
+        for l in 0..L {
+            let x = c[k][l] + t[l] * d[k][l];
+            let over = x.abs() - half[k];
+            let g = max(over, 0.0);
+            let sign = if x < 0.0 { -1.0 } else { 1.0 };
+            f[l] += g * g;
+            f1[l] += 2.0 * g * sign * d[k][l];
+            f2[l] += if over > 0.0 {
+                2.0 * d[k][l] * d[k][l]
+            } else {
+                0.0
+            };
+        }
+    }
+    (f, f1, f2)
 }
 
 /// Capsule `[b0, b1] ⊕ rb` against a base cylinder (axis z of `frame`):
@@ -702,14 +770,15 @@ fn capsule_cylinder(
     b0: &P,
     b1: &P,
     rb: f32,
+    keep: &F,
 ) -> (M, M) {
     let outer = [radius, radius, half_length];
-    let (free, _) = capsule_box(frame, &outer, b0, b1, rb);
+    let (free, _) = capsule_box(frame, &outer, b0, b1, rb, keep);
     // The inscribed square's half side, rounded down so the prism stays
     // inside the cylinder.
     let side = radius * std::f32::consts::FRAC_1_SQRT_2 * (1.0 - 4.0 * f32::EPSILON);
     let inner = [side, side, half_length];
-    let (_, touch) = capsule_box(frame, &inner, b0, b1, rb);
+    let (_, touch) = capsule_box(frame, &inner, b0, b1, rb, keep);
     (free, touch)
 }
 
