@@ -37,15 +37,17 @@ pub(crate) const MAX_CAPS: usize = 10;
 /// Most checked shape pairs the fast path holds (the C5 has 38).
 pub(crate) const MAX_FAST_PAIRS: usize = 64;
 
+/// A joint's twist `α(i−1)`: 0, +π/2 or −π/2 (one source for the f64
+/// kernels and the f32 screen).
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Twist {
+pub(crate) enum Twist {
     Zero,
     Plus,
     Minus,
 }
 
 /// The C5's `α(i−1)` of Table 4 read as modified DH.
-const TWIST: [Twist; 6] = [
+pub(crate) const TWIST: [Twist; 6] = [
     Twist::Zero,
     Twist::Plus,
     Twist::Zero,

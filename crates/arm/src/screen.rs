@@ -15,7 +15,7 @@
 // Numeric kernels index fixed-size coordinate and lane arrays by number.
 #![allow(clippy::needless_range_loop)]
 
-use crate::c5::{C5Fast, MAX_CAPS};
+use crate::c5::{C5Fast, MAX_CAPS, TWIST, Twist};
 use crate::geometry::{self, Obb, V3};
 use crate::obstacles::Obstacles;
 
@@ -61,23 +61,6 @@ pub(crate) enum Verdict {
     /// No contact proven, some test undecided: the exact check decides.
     Unsure,
 }
-
-/// The twist pattern of [`C5Fast`] (the C5's `α(i−1)` as modified DH).
-#[derive(Debug, Clone, Copy)]
-enum Twist {
-    Zero,
-    Plus,
-    Minus,
-}
-
-const TWIST: [Twist; 6] = [
-    Twist::Zero,
-    Twist::Plus,
-    Twist::Zero,
-    Twist::Zero,
-    Twist::Plus,
-    Twist::Minus,
-];
 
 /// An oriented box in f32: centre, axes (rows: the box's x, y, z in the
 /// world), half extents.
@@ -639,13 +622,7 @@ fn capsule_box(obb: &Box32, half: &[f32; 3], a: &P, b: &P, r: f32, keep: &F) -> 
             upper[l] = min(upper[l], up[l]);
         }
     }
-    let mut free = [0; L];
-    let mut touch = [0; L];
-    for l in 0..L {
-        free[l] = mask(lower[l] > r + MARGIN);
-        touch[l] = mask(upper[l] < r - MARGIN);
-    }
-    (free, touch)
+    verdict_masks(&lower, &upper, r)
 }
 
 /// A lower and an upper bound on the distance of the segment `[a, b]` to
@@ -796,13 +773,7 @@ fn capsule_cylinder(
 #[inline(always)]
 fn capsule_capsule(a0: &P, a1: &P, b0: &P, b1: &P, r: f32) -> (M, M) {
     let (lower, upper) = segment_distance_bounds(a0, a1, b0, b1);
-    let mut free = [0; L];
-    let mut touch = [0; L];
-    for l in 0..L {
-        free[l] = mask(lower[l] > r + MARGIN);
-        touch[l] = mask(upper[l] < r - MARGIN);
-    }
-    (free, touch)
+    verdict_masks(&lower, &upper, r)
 }
 
 /// A lower and an upper bound on the distance of the segments `[a0, a1]`
@@ -932,6 +903,20 @@ fn min(a: f32, b: f32) -> f32 {
 #[inline(always)]
 fn max(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }
+}
+
+/// FREE and HIT masks of a test whose distance lies in `[lower, upper]`
+/// per lane, against a contact distance `r`: FREE above `r + m`, HIT
+/// below `r − m`.
+#[inline(always)]
+fn verdict_masks(lower: &F, upper: &F, r: f32) -> (M, M) {
+    let mut free = [0; L];
+    let mut touch = [0; L];
+    for l in 0..L {
+        free[l] = mask(lower[l] > r + MARGIN);
+        touch[l] = mask(upper[l] < r - MARGIN);
+    }
+    (free, touch)
 }
 
 #[inline(always)]
