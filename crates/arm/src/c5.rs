@@ -1712,10 +1712,12 @@ impl C5Fast {
     }
 
     /// The pair tests (pairs not proven apart everywhere) in validity's
-    /// order: the first shape and the second (nearer-the-tip) capsule.
+    /// order: the first shape, the second (nearer-the-tip) capsule, the two
+    /// bounding spheres' radii summed (plus [`CULL_SLACK`]) and the first
+    /// shape's bounding-sphere centre (a base shape's; 0 for a capsule).
     pub(crate) fn pair_test_order(
         &self,
-    ) -> impl Iterator<Item = (crate::screen::PairSide, usize)> + '_ {
+    ) -> impl Iterator<Item = (crate::screen::PairSide, usize, f64, V3)> + '_ {
         use crate::screen::PairSide;
         self.pair_tests.iter().map(|t| {
             let side = match t.a {
@@ -1733,7 +1735,8 @@ impl C5Fast {
                     },
                 },
             };
-            (side, t.b)
+            let c = t.base_centre;
+            (side, t.b, t.reach, [c[0], c[1], c[2]])
         })
     }
 }

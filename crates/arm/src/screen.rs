@@ -151,7 +151,7 @@ struct ObstacleTest {
 struct PairTest {
     b: usize,
     other: Other,
-    /// The two bounding spheres' radii summed.
+    /// The two bounding spheres' radii summed (`C5Fast`'s, with its slack).
     reach: f32,
     /// The first shape's bounding-sphere centre (a base shape's; unused for
     /// a capsule, whose centre moves).
@@ -188,14 +188,12 @@ impl C5Screen {
         let mut p0 = [[0.0; 3]; MAX_CAPS];
         let mut p1 = [[0.0; 3]; MAX_CAPS];
         let mut radius = [0.0; MAX_CAPS];
-        let mut sphere = [0.0; MAX_CAPS];
         let mut joint_of = [0; MAX_CAPS];
         for c in 0..fast.capsule_count() {
             let (joint, e0, e1, r) = fast.capsule(c);
             p0[c] = e0.map(|x| x as f32);
             p1[c] = e1.map(|x| x as f32);
             radius[c] = r as f32;
-            sphere[c] = (0.5 * geometry::norm(&geometry::sub(&e1, &e0)) + r) as f32;
             joint_of[c] = joint;
         }
         let obstacle_tests = fast
@@ -208,38 +206,27 @@ impl C5Screen {
             .collect();
         let mut pair_tests: Vec<PairTest> = fast
             .pair_test_order()
-            .map(|(side, b)| {
-                let (other, rho, centre) = match side {
-                    PairSide::Cap(c) => (Other::Cap(c), sphere[c] as f64, [0.0; 3]),
-                    PairSide::BaseCapsule { a, b, radius } => (
-                        Other::BaseCapsule {
-                            a: a.map(|x| x as f32),
-                            b: b.map(|x| x as f32),
-                            radius: radius as f32,
-                        },
-                        0.5 * geometry::norm(&geometry::sub(&b, &a)) + radius,
-                        geometry::lerp(&a, &b, 0.5),
-                    ),
+            .map(|(side, b, reach, centre)| PairTest {
+                b,
+                other: match side {
+                    PairSide::Cap(c) => Other::Cap(c),
+                    PairSide::BaseCapsule { a, b, radius } => Other::BaseCapsule {
+                        a: a.map(|x| x as f32),
+                        b: b.map(|x| x as f32),
+                        radius: radius as f32,
+                    },
                     PairSide::BaseCylinder {
                         frame,
                         radius,
                         half_length,
-                    } => (
-                        Other::BaseCylinder {
-                            frame: Box32::of(&frame),
-                            radius: radius as f32,
-                            half_length: half_length as f32,
-                        },
-                        radius.hypot(half_length),
-                        frame.centre,
-                    ),
-                };
-                PairTest {
-                    b,
-                    other,
-                    reach: (rho + sphere[b] as f64) as f32,
-                    centre: centre.map(|x| x as f32),
-                }
+                    } => Other::BaseCylinder {
+                        frame: Box32::of(&frame),
+                        radius: radius as f32,
+                        half_length: half_length as f32,
+                    },
+                },
+                reach: reach as f32,
+                centre: centre.map(|x| x as f32),
             })
             .collect();
         // Stable: each kind keeps validity's order.
@@ -1192,7 +1179,7 @@ mod tests {
         let n = fast.capsule_count();
         let cylinders: Vec<Obb> = fast
             .pair_test_order()
-            .filter_map(|(side, _)| match side {
+            .filter_map(|(side, ..)| match side {
                 PairSide::BaseCylinder { frame, .. } => Some(frame),
                 _ => None,
             })
@@ -1209,7 +1196,7 @@ mod tests {
         // the screen compares their distance with that sum.
         let cap_pairs: Vec<(usize, usize, f64)> = fast
             .pair_test_order()
-            .filter_map(|(side, b)| match side {
+            .filter_map(|(side, b, ..)| match side {
                 PairSide::Cap(a) => Some((a, b, fast.capsule(a).3 + fast.capsule(b).3)),
                 _ => None,
             })
